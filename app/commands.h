@@ -1,0 +1,9 @@
+// Each module folder defines the subcommands it owns in a `<folder>/cli_*.cpp` and declares the function
+// that adds them here; app/main.cpp only calls these. A command does its work in its callback and throws
+// std::exception on bad input: main prints the message and exits non-zero.
+#pragma once
+namespace CLI { class App; }
+
+namespace sfa {
+void add_info_command(CLI::App& app);   // app/info.cpp: build configuration, threads, SIMD
+}  // namespace sfa

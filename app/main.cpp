@@ -1,0 +1,23 @@
+// sfa: one executable, git-style subcommands (`sfa <cmd> --help`).
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+
+#include "app/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"sfa — Structure from Action: interact with an articulated object, infer its parts and joints, "
+               "write a URDF"};
+  app.set_version_flag("--version", std::string("sfa ") + SFA_VERSION + " (git " + SFA_GIT_REV + ")");
+  app.require_subcommand(1);
+  sfa::add_info_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sfa: error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

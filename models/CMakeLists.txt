@@ -1,0 +1,1 @@
+sfa_library(sfa_models models sfa_nn)

@@ -1,0 +1,1 @@
+sfa_library(sfa_nn nn sfa_tensor HDF5::HDF5)

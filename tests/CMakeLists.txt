@@ -1,0 +1,29 @@
+# One GoogleTest executable per tests/<folder>/ (test_tensor, test_nn, test_datagen_sim, ...); every TEST is a
+# ctest entry. Shared helpers (fixture reader, the op-checking harness) live in tests/common/.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+file(GLOB common_srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp)
+add_library(sfa_testing STATIC ${common_srcs})
+target_link_libraries(sfa_testing PUBLIC sfa_tensor GTest::gtest)
+target_compile_definitions(sfa_testing PUBLIC SFA_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                           SFA_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+                           SFA_BINARY="$<TARGET_FILE:sfa>")
+
+file(GLOB suite_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir ${suite_dirs})
+  get_filename_component(folder ${dir} NAME)
+  if(NOT IS_DIRECTORY ${dir} OR folder STREQUAL "common" OR folder STREQUAL "data" OR folder STREQUAL "fixtures")
+    continue()
+  endif()
+  file(GLOB srcs CONFIGURE_DEPENDS ${dir}/*.cpp)
+  if(NOT srcs)
+    continue()
+  endif()
+  add_executable(test_${folder} ${srcs})
+  target_link_libraries(test_${folder} PRIVATE sfa_testing GTest::gtest_main
+                        sfa_infer sfa_train sfa_models sfa_datagen sfa_nn sfa_tensor)
+  target_include_directories(test_${folder} SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+  add_dependencies(test_${folder} sfa)
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endforeach()

@@ -1,0 +1,241 @@
+#include "tensor/tensor.h"
+
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include "tensor/autograd.h"
+#include "tensor/parallel.h"
+
+namespace sfa {
+
+const char* dtype_name(DType d) {
+  switch (d) {
+    case DType::F32: return "float32";
+    case DType::F64: return "float64";
+    default: return "int64";
+  }
+}
+size_t dtype_size(DType d) { return d == DType::F32 ? 4 : 8; }
+
+Storage::Storage(size_t nbytes) : bytes(nbytes) {
+  const size_t rounded = ((nbytes + 63) / 64) * 64;
+  data = std::aligned_alloc(64, rounded ? rounded : 64);
+  if (!data) throw std::bad_alloc();
+}
+Storage::~Storage() { std::free(data); }
+
+void check_defined(const char* op, const Tensor& t) {
+  if (!t.defined()) throw std::invalid_argument(std::string(op) + ": undefined tensor");
+}
+void Tensor::check_defined(const char* what) const { sfa::check_defined(what, *this); }
+
+void check_same_dtype(const char* op, const Tensor& a, const Tensor& b) {
+  if (a.dtype() != b.dtype())
+    throw std::invalid_argument(std::string(op) + ": dtype mismatch, " + dtype_name(a.dtype()) + " " +
+                                shape_str(a.shape()) + " vs " + dtype_name(b.dtype()) + " " + shape_str(b.shape()));
+}
+
+// ---- factories --------------------------------------------------------------------------------------------
+
+Tensor Tensor::empty(const Shape& shape, DType dtype) {
+  check_shape("empty", shape);
+  auto impl = std::make_shared<TensorImpl>();
+  impl->storage = std::make_shared<Storage>(numel_of(shape) * dtype_size(dtype));
+  impl->shape = shape;
+  impl->dtype = dtype;
+  return Tensor(std::move(impl));
+}
+
+Tensor Tensor::zeros(const Shape& shape, DType dtype) {
+  Tensor t = empty(shape, dtype);
+  std::memset(t.impl_->storage->data, 0, t.impl_->storage->bytes);
+  return t;
+}
+
+Tensor Tensor::full(const Shape& shape, double value, DType dtype) {
+  Tensor t = empty(shape, dtype);
+  dispatch_all(dtype, [&](auto tag) {
+    using T = decltype(tag);
+    T* p = t.data<T>();
+    const T v = static_cast<T>(value);
+    parallel_for(t.numel(), kGrainSize, [&](int64_t b, int64_t e) {
+      for (int64_t i = b; i < e; ++i) p[i] = v;
+    });
+  });
+  return t;
+}
+
+Tensor Tensor::ones(const Shape& shape, DType dtype) { return full(shape, 1.0, dtype); }
+Tensor Tensor::scalar(double value, DType dtype) { return full({}, value, dtype); }
+
+template <class T>
+Tensor Tensor::from_vector(const std::vector<T>& values, const Shape& shape) {
+  if ((int64_t)values.size() != numel_of(shape))
+    throw std::invalid_argument("from_vector: " + std::to_string(values.size()) + " values for shape " +
+                                shape_str(shape));
+  Tensor t = empty(shape, dtype_of<T>());
+  std::memcpy(t.data<T>(), values.data(), values.size() * sizeof(T));
+  return t;
+}
+template Tensor Tensor::from_vector<float>(const std::vector<float>&, const Shape&);
+template Tensor Tensor::from_vector<double>(const std::vector<double>&, const Shape&);
+template Tensor Tensor::from_vector<int64_t>(const std::vector<int64_t>&, const Shape&);
+
+Tensor Tensor::arange(int64_t n, DType dtype) {
+  Tensor t = empty({n}, dtype);
+  dispatch_all(dtype, [&](auto tag) {
+    using T = decltype(tag);
+    T* p = t.data<T>();
+    for (int64_t i = 0; i < n; ++i) p[i] = static_cast<T>(i);
+  });
+  return t;
+}
+
+// ---- metadata ---------------------------------------------------------------------------------------------
+
+const Shape& Tensor::shape() const {
+  check_defined("shape");
+  return impl_->shape;
+}
+int64_t Tensor::size(int d) const { return shape()[normalize_dim("size", d, dim())]; }
+int64_t Tensor::numel() const { return numel_of(shape()); }
+DType Tensor::dtype() const {
+  check_defined("dtype");
+  return impl_->dtype;
+}
+
+std::string Tensor::str() const {
+  if (!defined()) return "Tensor(undefined)";
+  std::ostringstream os;
+  os << "Tensor " << dtype_name(dtype()) << " " << shape_str(shape());
+  if (numel() <= 16) {
+    os << " {";
+    for (int64_t i = 0; i < numel(); ++i)
+      os << (i ? ", " : "")
+         << dispatch_all(dtype(), [&](auto tag) { return (double)data<decltype(tag)>()[i]; });
+    os << "}";
+  }
+  return os.str();
+}
+
+// ---- data -------------------------------------------------------------------------------------------------
+
+template <class T>
+T* Tensor::data() {
+  check_defined("data");
+  if (dtype_of<T>() != impl_->dtype)
+    throw std::invalid_argument(std::string("data: tensor is ") + dtype_name(impl_->dtype) + ", requested " +
+                                dtype_name(dtype_of<T>()));
+  return static_cast<T*>(impl_->storage->data) + impl_->offset;
+}
+template <class T>
+const T* Tensor::data() const {
+  return const_cast<Tensor*>(this)->data<T>();
+}
+template <class T>
+std::vector<T> Tensor::to_vector() const {
+  const T* p = data<T>();
+  return std::vector<T>(p, p + numel());
+}
+#define SFA_INSTANTIATE_DATA(T)                    \
+  template T* Tensor::data<T>();                   \
+  template const T* Tensor::data<T>() const;       \
+  template std::vector<T> Tensor::to_vector<T>() const;
+SFA_INSTANTIATE_DATA(float)
+SFA_INSTANTIATE_DATA(double)
+SFA_INSTANTIATE_DATA(int64_t)
+
+double Tensor::item() const {
+  if (numel() != 1)
+    throw std::invalid_argument("item: tensor of shape " + shape_str(shape()) + " has " + std::to_string(numel()) +
+                                " elements, not 1");
+  return dispatch_all(dtype(), [&](auto tag) { return (double)data<decltype(tag)>()[0]; });
+}
+
+double Tensor::at(std::initializer_list<int64_t> idx) const {
+  if ((int)idx.size() != dim())
+    throw std::invalid_argument("at: " + std::to_string(idx.size()) + " indices for shape " + shape_str(shape()));
+  int64_t lin = 0, d = 0;
+  for (int64_t i : idx) {
+    if (i < 0 || i >= shape()[d])
+      throw std::out_of_range("at: index " + std::to_string(i) + " out of range for dim " + std::to_string(d) +
+                              " of shape " + shape_str(shape()));
+    lin = lin * shape()[d++] + i;
+  }
+  return dispatch_all(dtype(), [&](auto tag) { return (double)data<decltype(tag)>()[lin]; });
+}
+
+Tensor Tensor::to(DType dt) const {
+  Tensor out = empty(shape(), dt);
+  dispatch_all(dtype(), [&](auto src_tag) {
+    using S = decltype(src_tag);
+    dispatch_all(dt, [&](auto dst_tag) {
+      using D = decltype(dst_tag);
+      const S* s = data<S>();
+      D* d = out.data<D>();
+      parallel_for(numel(), kGrainSize, [&](int64_t b, int64_t e) {
+        for (int64_t i = b; i < e; ++i) d[i] = static_cast<D>(s[i]);
+      });
+    });
+  });
+  return out;
+}
+
+Tensor Tensor::clone() const {
+  Tensor out = empty(shape(), dtype());
+  std::memcpy(out.impl_->storage->data, static_cast<const char*>(impl_->storage->data) +
+                                            impl_->offset * dtype_size(dtype()),
+              numel() * dtype_size(dtype()));
+  return record_op("clone", out, {*this}, [](const Tensor& g) { return std::vector<Tensor>{g}; });
+}
+
+Tensor Tensor::detach() const {
+  check_defined("detach");
+  auto impl = std::make_shared<TensorImpl>();
+  impl->storage = impl_->storage;
+  impl->offset = impl_->offset;
+  impl->shape = impl_->shape;
+  impl->dtype = impl_->dtype;
+  return Tensor(std::move(impl));
+}
+
+bool Tensor::shares_storage_with(const Tensor& o) const {
+  return defined() && o.defined() && impl_->storage == o.impl_->storage;
+}
+
+// ---- autograd accessors -----------------------------------------------------------------------------------
+
+bool Tensor::requires_grad() const { return defined() && impl_->requires_grad; }
+bool Tensor::is_leaf() const { return defined() && !impl_->grad_fn; }
+
+Tensor& Tensor::set_requires_grad(bool r) {
+  check_defined("set_requires_grad");
+  if (impl_->grad_fn)
+    throw std::invalid_argument("set_requires_grad: only leaf tensors can be set (this one was made by " +
+                                std::string(impl_->grad_fn->name) + "); use detach()");
+  if (r && !is_floating()) throw std::invalid_argument("set_requires_grad: int64 tensors cannot require grad");
+  impl_->requires_grad = r;
+  return *this;
+}
+
+Tensor Tensor::grad() const {
+  check_defined("grad");
+  return impl_->grad;
+}
+void Tensor::zero_grad() {
+  check_defined("zero_grad");
+  impl_->grad = Tensor();
+}
+void Tensor::set_grad(const Tensor& g) {
+  check_defined("set_grad");
+  if (g.defined() && (g.shape() != shape() || g.dtype() != dtype()))
+    throw std::invalid_argument("set_grad: gradient " + g.str() + " does not match tensor " + str());
+  impl_->grad = g;
+}
+const std::shared_ptr<Node>& Tensor::grad_fn() const {
+  check_defined("grad_fn");
+  return impl_->grad_fn;
+}
+
+}  // namespace sfa

@@ -62,8 +62,8 @@ Mesh load_obj_mesh(const std::filesystem::path& path, TextureMeanCache& textures
     for (size_t f = 0; f < shape.mesh.num_face_vertices.size(); ++f) {
       const int nv = shape.mesh.num_face_vertices[f];
       if (nv == 3) {
-        Eigen::Vector3i face(vertex(idx[offset].vertex_index), vertex(idx[offset + 1].vertex_index),
-                             vertex(idx[offset + 2].vertex_index));
+        Eigen::Vector3i face;  // one call per statement: vertices are numbered in order of first use
+        for (int k = 0; k < 3; ++k) face[k] = vertex(idx[offset + k].vertex_index);
         const int mat = f < shape.mesh.material_ids.size() ? shape.mesh.material_ids[f] : -1;
         mesh.faces.push_back(face);
         mesh.face_colors.push_back(mat >= 0 && mat < int(material_colors.size()) ? material_colors[mat]

@@ -1,0 +1,31 @@
+// Seeded random numbers and PyTorch-style parameter initialisation. The generator is our own (splitmix64 +
+// explicit transforms) so the same seed gives the same weights with any compiler or standard library.
+#pragma once
+#include <cstdint>
+
+#include "tensor/tensor.h"
+
+namespace sfa::nn {
+
+class Rng {
+ public:
+  explicit Rng(uint64_t seed = 0) : state_(seed) {}
+  uint64_t next_u64();
+  double uniform();                      // [0, 1), 53 random bits
+  double uniform(double lo, double hi);  // [lo, hi)
+  double normal();                       // Box–Muller
+  int64_t randint(int64_t n);            // [0, n)
+
+ private:
+  uint64_t state_;
+};
+
+void uniform_(Tensor& t, double lo, double hi, Rng& rng);  // in place, float tensors
+void normal_(Tensor& t, double mean, double std, Rng& rng);
+
+// PyTorch's defaults: kaiming_uniform_(a = sqrt(5)) for Linear/Conv weights gives bound 1/sqrt(fan_in);
+// the bias is U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
+void kaiming_uniform_(Tensor& t, int64_t fan_in, double a, Rng& rng);
+void xavier_uniform_(Tensor& t, int64_t fan_in, int64_t fan_out, Rng& rng);
+
+}  // namespace sfa::nn

@@ -1,0 +1,62 @@
+// Conv3d 3x3x3 (stride 1, padding 1, bias) forward + backward (grad input, grad weight, grad bias), batch 1, on the
+// sfa kernels. Prints one line "sfa_s=<best seconds of one fwd+bwd> sfa_gflops=<..> peak_rss_mb=<..> tile=<..>";
+// scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line.
+//   bench_conv3d --res 96 --cin 32 --cout 32 [--reps 3]
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "nn/kernels/conv3d.h"
+
+namespace k = sfa::nn::kernels;
+
+int main(int argc, char** argv) {
+  int64_t res = 48, cin = 21, cout = 16, reps = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    const int64_t v = std::atoll(argv[i + 1]);
+    if (a == "--res") res = v;
+    else if (a == "--cin") cin = v;
+    else if (a == "--cout") cout = v;
+    else if (a == "--reps") reps = v;
+    else {
+      std::fprintf(stderr, "bench_conv3d: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const auto g = k::Conv3dGeometry::make("bench_conv3d", 1, cin, cout, res, res, res, 3, 1, 1);
+  std::mt19937 rng(0);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  auto filled = [&](size_t n) {
+    std::vector<float> v(n);
+    for (auto& e : v) e = u(rng);
+    return v;
+  };
+  const auto x = filled(cin * g.in_spatial()), w = filled(g.weight_numel()), b = filled(cout);
+  const auto gy = filled(cout * g.out_spatial());
+  std::vector<float> y(cout * g.out_spatial()), gx(x.size()), gw(w.size()), gb(cout);
+  double best = 1e30;
+  for (int64_t r = 0; r < reps + 1; ++r) {  // first run warms caches and page-faults the buffers
+    const auto t0 = std::chrono::steady_clock::now();
+    k::conv3d_forward(g, x.data(), w.data(), b.data(), y.data());
+    k::conv3d_backward_input(g, gy.data(), w.data(), gx.data());
+    k::conv3d_backward_weight(g, x.data(), gy.data(), gw.data(), gb.data());
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (r > 0) best = std::min(best, s);
+  }
+  const double flops = 3.0 * 2.0 * cout * cin * 27.0 * g.out_spatial();
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("sfa_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f tile=%lld checksum=%.6g\n", best, flops / best * 1e-9,
+              ru.ru_maxrss / 1024.0, static_cast<long long>(k::conv3d_tile_columns(cin * 27)),
+              static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]));
+  return 0;
+}

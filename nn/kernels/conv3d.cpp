@@ -1,0 +1,257 @@
+#include "nn/kernels/conv3d.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace sfa::nn::kernels {
+
+namespace {
+
+template <typename T>
+using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
+using Outer = Eigen::OuterStride<>;
+
+// Column buffers of about this many bytes (float) stay in the per-core L2 together with the GEMM's packed panels.
+constexpr int64_t kTileBytes = 1 << 20;
+
+// Fills col, row-major [Cin*k^3][cols], with the input values that output positions [p0, p0+cols) of one image
+// read (zero where they read padding). Row r = (ci, kd, kh, kw). Walks the tile as runs along the output width.
+template <typename T>
+void im2col_tile(const Conv3dGeometry& g, const T* x, int64_t p0, int64_t cols, T* col) {
+  const int64_t k = g.kernel, s = g.stride, pad = g.padding;
+  const int64_t W = g.in_w, H = g.in_h, D = g.in_d, HW = H * W, DHW = g.in_spatial();
+  const int64_t OW = g.out_w, OHW = g.out_h * g.out_w;
+  int64_t t = 0, p = p0;
+  while (t < cols) {
+    const int64_t od = p / OHW, oh = (p % OHW) / OW, ow0 = p % OW;
+    const int64_t run = std::min(OW - ow0, cols - t);
+    for (int64_t ci = 0; ci < g.in_channels; ++ci) {
+      for (int64_t kd = 0; kd < k; ++kd) {
+        const int64_t id = od * s - pad + kd;
+        for (int64_t kh = 0; kh < k; ++kh) {
+          const int64_t ih = oh * s - pad + kh;
+          const bool row_inside = id >= 0 && id < D && ih >= 0 && ih < H;
+          const T* src = row_inside ? x + ci * DHW + id * HW + ih * W : nullptr;
+          for (int64_t kw = 0; kw < k; ++kw) {
+            T* dst = col + (((ci * k + kd) * k + kh) * k + kw) * cols + t;
+            if (!row_inside) {
+              std::fill(dst, dst + run, T(0));
+            } else if (s == 1) {
+              // iw = ow0 + j - pad + kw is contiguous: zeros, a copy, zeros.
+              const int64_t off = ow0 - pad + kw;
+              const int64_t lo = std::clamp<int64_t>(-off, 0, run), hi = std::clamp<int64_t>(W - off, lo, run);
+              std::fill(dst, dst + lo, T(0));
+              std::copy(src + off + lo, src + off + hi, dst + lo);
+              std::fill(dst + hi, dst + run, T(0));
+            } else {
+              for (int64_t j = 0; j < run; ++j) {
+                const int64_t iw = (ow0 + j) * s - pad + kw;
+                dst[j] = (iw >= 0 && iw < W) ? src[iw] : T(0);
+              }
+            }
+          }
+        }
+      }
+    }
+    t += run;
+    p += run;
+  }
+}
+
+// Transposed gather: fills col, row-major [Cout*k^3][cols], for input positions [q0, q0+cols) of one image with the
+// output gradients each input voxel fed: row r = (co, kd, kh, kw) holds gy[co, od, oh, ow] where
+// id = od*s - pad + kd (and likewise h, w), zero where no such output exists.
+template <typename T>
+void col_gather_tile(const Conv3dGeometry& g, const T* gy, int64_t q0, int64_t cols, T* col) {
+  const int64_t k = g.kernel, s = g.stride, pad = g.padding;
+  const int64_t W = g.in_w, HW = g.in_h * g.in_w;
+  const int64_t OD = g.out_d, OH = g.out_h, OW = g.out_w, OHW = OH * OW, ODHW = g.out_spatial();
+  // Output index along one axis fed by input index i through kernel tap kk, or -1.
+  auto source = [&](int64_t i, int64_t kk, int64_t n_out) -> int64_t {
+    const int64_t a = i + pad - kk;
+    if (a < 0 || a % s != 0) return -1;
+    return a / s < n_out ? a / s : -1;
+  };
+  int64_t t = 0, q = q0;
+  while (t < cols) {
+    const int64_t id = q / HW, ih = (q % HW) / W, iw0 = q % W;
+    const int64_t run = std::min(W - iw0, cols - t);
+    for (int64_t co = 0; co < g.out_channels; ++co) {
+      for (int64_t kd = 0; kd < k; ++kd) {
+        const int64_t od = source(id, kd, OD);
+        for (int64_t kh = 0; kh < k; ++kh) {
+          const int64_t oh = source(ih, kh, OH);
+          const T* src = (od >= 0 && oh >= 0) ? gy + co * ODHW + od * OHW + oh * OW : nullptr;
+          for (int64_t kw = 0; kw < k; ++kw) {
+            T* dst = col + (((co * k + kd) * k + kh) * k + kw) * cols + t;
+            if (od < 0 || oh < 0) {
+              std::fill(dst, dst + run, T(0));
+            } else if (s == 1) {
+              const int64_t off = iw0 + pad - kw;  // ow = iw0 + j + pad - kw
+              const int64_t lo = std::clamp<int64_t>(-off, 0, run), hi = std::clamp<int64_t>(OW - off, lo, run);
+              std::fill(dst, dst + lo, T(0));
+              std::copy(src + off + lo, src + off + hi, dst + lo);
+              std::fill(dst + hi, dst + run, T(0));
+            } else {
+              for (int64_t j = 0; j < run; ++j) {
+                const int64_t ow = source(iw0 + j, kw, OW);
+                dst[j] = ow >= 0 ? src[ow] : T(0);
+              }
+            }
+          }
+        }
+      }
+    }
+    t += run;
+    q += run;
+  }
+}
+
+// Per-thread scratch that survives between calls: a fresh multi-MB vector per call would page-fault and memset.
+template <typename T>
+T* thread_scratch(size_t n) {
+  thread_local std::vector<T> buffer;
+  if (buffer.size() < n) buffer.resize(n);
+  return buffer.data();
+}
+
+}  // namespace
+
+int64_t conv3d_tile_columns(int64_t rows) {
+  const int64_t cols = kTileBytes / (static_cast<int64_t>(sizeof(float)) * std::max<int64_t>(rows, 1));
+  return std::clamp<int64_t>(cols / 16 * 16, 64, 8192);
+}
+
+Conv3dGeometry Conv3dGeometry::make(const std::string& who, int64_t batch, int64_t in_channels,
+                                    int64_t out_channels, int64_t in_d, int64_t in_h, int64_t in_w, int64_t kernel,
+                                    int64_t stride, int64_t padding) {
+  auto fail = [&](const std::string& what) { throw std::invalid_argument(who + ": " + what); };
+  if (batch < 1 || in_channels < 1 || out_channels < 1) fail("batch and channel counts must be positive");
+  if (kernel < 1 || stride < 1 || padding < 0) fail("kernel and stride must be >= 1 and padding >= 0");
+  Conv3dGeometry g;
+  g.batch = batch;
+  g.in_channels = in_channels;
+  g.out_channels = out_channels;
+  g.in_d = in_d;
+  g.in_h = in_h;
+  g.in_w = in_w;
+  g.kernel = kernel;
+  g.stride = stride;
+  g.padding = padding;
+  auto out = [&](int64_t n) { return (n + 2 * padding - kernel) / stride + 1; };
+  if (in_d + 2 * padding < kernel || in_h + 2 * padding < kernel || in_w + 2 * padding < kernel)
+    fail("input " + std::to_string(in_d) + "x" + std::to_string(in_h) + "x" + std::to_string(in_w) +
+         " (padded by " + std::to_string(padding) + ") is smaller than the kernel " + std::to_string(kernel));
+  g.out_d = out(in_d);
+  g.out_h = out(in_h);
+  g.out_w = out(in_w);
+  return g;
+}
+
+template <typename T>
+void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+  const int64_t rows = g.in_channels * g.kernel_volume(), OS = g.out_spatial();
+  const int64_t tile = conv3d_tile_columns(rows);
+  const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+  const Eigen::Map<const ColMat<T>> wt(w, rows, g.out_channels);  // w[co][r] read as column-major rows x Cout
+#pragma omp parallel
+  {
+    T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t it = 0; it < n_tiles; ++it) {
+      const int64_t n = it / tiles_per_image, p0 = (it % tiles_per_image) * tile, cols = std::min(tile, OS - p0);
+      im2col_tile(g, x + n * g.in_channels * g.in_spatial(), p0, cols, col);
+      // y^T[cols x Cout] (leading dim OS) = col^T[cols x rows] * w^T[rows x Cout]. Eigen runs single-threaded
+      // here: it does not nest inside an active OpenMP team, and the tile never depends on the thread count.
+      Eigen::Map<ColMat<T>, 0, Outer> yt(y + n * g.out_channels * OS + p0, cols, g.out_channels, Outer(OS));
+      const Eigen::Map<const ColMat<T>> colt(col, cols, rows);
+      yt.noalias() = colt * wt;
+      if (bias)
+        for (int64_t co = 0; co < g.out_channels; ++co) yt.col(co).array() += bias[co];
+    }
+  }
+}
+
+template <typename T>
+void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
+  const int64_t kv = g.kernel_volume(), rows = g.out_channels * kv, IS = g.in_spatial();
+  // wg[ci][co*kv + k] = w[co][ci][k]: read as column-major rows x Cin.
+  std::vector<T> wg(static_cast<size_t>(g.weight_numel()));
+  for (int64_t co = 0; co < g.out_channels; ++co)
+    for (int64_t ci = 0; ci < g.in_channels; ++ci)
+      for (int64_t k = 0; k < kv; ++k) wg[(ci * g.out_channels + co) * kv + k] = w[(co * g.in_channels + ci) * kv + k];
+  const Eigen::Map<const ColMat<T>> wgm(wg.data(), rows, g.in_channels);
+  const int64_t tile = conv3d_tile_columns(rows);
+  const int64_t tiles_per_image = (IS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+#pragma omp parallel
+  {
+    T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t it = 0; it < n_tiles; ++it) {
+      const int64_t n = it / tiles_per_image, q0 = (it % tiles_per_image) * tile, cols = std::min(tile, IS - q0);
+      col_gather_tile(g, gy + n * g.out_channels * g.out_spatial(), q0, cols, col);
+      Eigen::Map<ColMat<T>, 0, Outer> gxt(gx + n * g.in_channels * IS + q0, cols, g.in_channels, Outer(IS));
+      const Eigen::Map<const ColMat<T>> colt(col, cols, rows);
+      gxt.noalias() = colt * wgm;
+    }
+  }
+}
+
+template <typename T>
+void conv3d_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw, T* gb) {
+  const int64_t rows = g.in_channels * g.kernel_volume(), OS = g.out_spatial(), wn = g.weight_numel();
+  const int64_t tile = conv3d_tile_columns(rows);
+  const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+  // A fixed number of chunks (from the shape only) bounds the partial buffers and fixes the summation order.
+  const int64_t n_chunks = std::min<int64_t>(n_tiles, 32);
+  std::vector<T> partial(static_cast<size_t>(n_chunks * wn));
+#pragma omp parallel
+  {
+    T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t c = 0; c < n_chunks; ++c) {
+      Eigen::Map<ColMat<T>> acc(partial.data() + c * wn, rows, g.out_channels);  // gw^T, column-major
+      acc.setZero();
+      for (int64_t it = c * n_tiles / n_chunks; it < (c + 1) * n_tiles / n_chunks; ++it) {
+        const int64_t n = it / tiles_per_image, p0 = (it % tiles_per_image) * tile, cols = std::min(tile, OS - p0);
+        im2col_tile(g, x + n * g.in_channels * g.in_spatial(), p0, cols, col);
+        const Eigen::Map<const ColMat<T>> colt(col, cols, rows);
+        const Eigen::Map<const ColMat<T>, 0, Outer> gyt(gy + n * g.out_channels * OS + p0, cols, g.out_channels,
+                                                        Outer(OS));
+        acc.noalias() += colt.transpose() * gyt;
+      }
+    }
+  }
+  std::copy(partial.begin(), partial.begin() + wn, gw);
+  for (int64_t c = 1; c < n_chunks; ++c) {
+    const T* src = partial.data() + c * wn;
+    for (int64_t i = 0; i < wn; ++i) gw[i] += src[i];
+  }
+  if (gb) {
+#pragma omp parallel for schedule(static)
+    for (int64_t co = 0; co < g.out_channels; ++co) {
+      double sum = 0;  // double: a 96^3 sum in float would lose digits
+      for (int64_t n = 0; n < g.batch; ++n) {
+        const T* src = gy + (n * g.out_channels + co) * OS;
+        for (int64_t p = 0; p < OS; ++p) sum += src[p];
+      }
+      gb[co] = static_cast<T>(sum);
+    }
+  }
+}
+
+#define SFA_CONV3D_INSTANTIATE(T)                                                                   \
+  template void conv3d_forward<T>(const Conv3dGeometry&, const T*, const T*, const T*, T*);         \
+  template void conv3d_backward_input<T>(const Conv3dGeometry&, const T*, const T*, T*);            \
+  template void conv3d_backward_weight<T>(const Conv3dGeometry&, const T*, const T*, T*, T*);
+SFA_CONV3D_INSTANTIATE(float)
+SFA_CONV3D_INSTANTIATE(double)
+#undef SFA_CONV3D_INSTANTIATE
+
+}  // namespace sfa::nn::kernels

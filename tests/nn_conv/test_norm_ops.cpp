@@ -46,7 +46,7 @@ TEST_P(BatchNormCase, EvalModeUsesRunningStats) {
     Tensor rv = to_tensor(fx().get(name + ".running_var"), in[0].dtype());
     Tensor y = sfa::nn::batch_norm(in[0], in[1], in[2], rm, rv, false, 0.1, 1e-5, "BatchNorm");
     EXPECT_EQ(rm.to(sfa::DType::F64).to_vector<double>(),
-              to_tensor(fx().get(name + ".running_mean"), sfa::DType::F64).to_vector<double>())
+              to_tensor(fx().get(name + ".running_mean"), rm.dtype()).to(sfa::DType::F64).to_vector<double>())
         << "eval mode must not touch the running mean";
     return y;
   });

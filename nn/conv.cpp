@@ -1,5 +1,6 @@
 #include "nn/conv.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
@@ -137,6 +138,60 @@ Tensor max_pool3d(const Tensor& x, int64_t kernel, int64_t stride, const std::st
     });
     return std::vector<Tensor>{gx};
   });
+}
+
+// ---- layers ----
+
+Conv3d::Conv3d(int64_t cin, int64_t cout, int64_t k, int64_t s, int64_t p, bool with_bias, Rng& rng)
+    : in_channels(cin), out_channels(cout), kernel(k), stride(s), padding(p) {
+  if (cin < 1 || cout < 1 || k < 1 || s < 1 || p < 0) throw std::invalid_argument(name() + ": bad configuration");
+  const int64_t fan_in = cin * k * k * k;
+  weight = Tensor::empty({cout, cin, k, k, k});
+  kaiming_uniform_(weight, fan_in, std::sqrt(5.0), rng);
+  register_parameter("weight", weight);
+  if (with_bias) {
+    bias = Tensor::empty({cout});
+    const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+    uniform_(bias, -bound, bound, rng);
+    register_parameter("bias", bias);
+  }
+}
+
+std::string Conv3d::name() const {
+  return "Conv3d(" + std::to_string(in_channels) + "->" + std::to_string(out_channels) + ", k" +
+         std::to_string(kernel) + ", s" + std::to_string(stride) + ", p" + std::to_string(padding) + ")";
+}
+
+Tensor Conv3d::forward(const Tensor& x) const { return conv3d(x, weight, bias, stride, padding, name()); }
+
+ConvTranspose3d::ConvTranspose3d(int64_t cin, int64_t cout, int64_t k, int64_t s, int64_t p, int64_t op,
+                                 bool with_bias, Rng& rng)
+    : in_channels(cin), out_channels(cout), kernel(k), stride(s), padding(p), output_padding(op) {
+  if (cin < 1 || cout < 1 || k < 1 || s < 1 || p < 0 || op < 0 || op >= s)
+    throw std::invalid_argument(name() + ": bad configuration");
+  const int64_t fan_in = cout * k * k * k;
+  weight = Tensor::empty({cin, cout, k, k, k});
+  kaiming_uniform_(weight, fan_in, std::sqrt(5.0), rng);
+  register_parameter("weight", weight);
+  if (with_bias) {
+    bias = Tensor::empty({cout});
+    const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+    uniform_(bias, -bound, bound, rng);
+    register_parameter("bias", bias);
+  }
+}
+
+std::string ConvTranspose3d::name() const {
+  return "ConvTranspose3d(" + std::to_string(in_channels) + "->" + std::to_string(out_channels) + ", k" +
+         std::to_string(kernel) + ", s" + std::to_string(stride) + ")";
+}
+
+Tensor ConvTranspose3d::forward(const Tensor& x) const {
+  return conv_transpose3d(x, weight, bias, stride, padding, output_padding, name());
+}
+
+Tensor MaxPool3d::forward(const Tensor& x) const {
+  return max_pool3d(x, kernel, stride, "MaxPool3d(" + std::to_string(kernel) + ")");
 }
 
 }  // namespace sfa::nn

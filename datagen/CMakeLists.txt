@@ -18,9 +18,14 @@ sfa_datagen_library(sfa_datagen_procedural datagen/procedural sfa_datagen_object
 sfa_datagen_library(sfa_datagen_sim datagen/sim sfa_datagen_objects ${BULLET_LIBRARIES})
 sfa_datagen_library(sfa_datagen_render datagen/render sfa_datagen_objects OpenMP::OpenMP_CXX)
 sfa_datagen_library(sfa_datagen_observe datagen/observe sfa_datagen_render ${PCL_LIBRARIES} VTK::FiltersCore)
-sfa_datagen_library(sfa_datagen_cli datagen/cli sfa_datagen_observe sfa_datagen_sim sfa_datagen_procedural
-                    CLI11::CLI11 yaml-cpp)
+# dataset: the HDF5 episode schema (writer + reader), also read by train/.
+sfa_datagen_library(sfa_datagen_dataset datagen/dataset HDF5::HDF5 Eigen3::Eigen)
+# episodes: interaction episodes and their supervision labels (flow, hold, history, joints).
+sfa_datagen_library(sfa_datagen_episodes datagen/episodes sfa_datagen_observe sfa_datagen_dataset
+                    sfa_datagen_procedural sfa_datagen_objects yaml-cpp OpenMP::OpenMP_CXX)
+sfa_datagen_library(sfa_datagen_cli datagen/cli sfa_datagen_episodes sfa_datagen_observe sfa_datagen_sim
+                    sfa_datagen_procedural CLI11::CLI11 yaml-cpp)
 
 add_library(sfa_datagen INTERFACE)
-target_link_libraries(sfa_datagen INTERFACE sfa_datagen_cli sfa_datagen_observe sfa_datagen_render
+target_link_libraries(sfa_datagen INTERFACE sfa_datagen_cli sfa_datagen_episodes sfa_datagen_dataset sfa_datagen_observe sfa_datagen_render
                       sfa_datagen_sim sfa_datagen_procedural sfa_datagen_objects HDF5::HDF5)

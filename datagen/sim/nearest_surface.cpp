@@ -1,0 +1,57 @@
+#include "datagen/sim/nearest_surface.h"
+
+#include <limits>
+
+namespace sfa::datagen {
+
+Eigen::Vector3d closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                                          const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double denom = va + vb + vc;
+  if (!(std::abs(denom) > 0)) return a;  // degenerate triangle
+  const double v = vb / denom, w = vc / denom;
+  return a + ab * v + ac * w;
+}
+
+SurfacePoint nearest_surface(const ArticulatedObject& obj, const std::vector<Eigen::Isometry3d>& link_poses,
+                             const Eigen::Vector3d& world_point) {
+  SurfacePoint best;
+  double best_sq = std::numeric_limits<double>::infinity();
+  auto scan = [&](int link, const Mesh& mesh, const Eigen::Isometry3d& pose) {
+    const Eigen::Vector3d p = pose.inverse() * world_point;  // search in the link frame
+    for (const auto& f : mesh.faces) {
+      const Eigen::Vector3d q = closest_point_on_triangle(p, mesh.vertices[f[0]].cast<double>(),
+                                                          mesh.vertices[f[1]].cast<double>(),
+                                                          mesh.vertices[f[2]].cast<double>());
+      const double sq = (q - p).squaredNorm();
+      if (sq < best_sq) {  // strict: ties go to the lower link index, deterministically
+        best_sq = sq;
+        best.link = link;
+        best.point = pose * q;
+      }
+    }
+  };
+  for (size_t l = 0; l < obj.links.size(); ++l) {
+    const Link& link = obj.links[l];
+    if (!link.visual.faces.empty()) scan(int(l), link.visual, link_poses[l]);
+    else for (const auto& piece : link.collision) scan(int(l), piece, link_poses[l]);
+  }
+  if (best.link >= 0) best.distance = std::sqrt(best_sq);
+  return best;
+}
+
+}  // namespace sfa::datagen

@@ -1,8 +1,10 @@
-// matmul: plain and batched GEMM through Eigen (which uses AVX-512 FMA kernels and OpenMP here).
-#include <Eigen/Core>
+// matmul: plain and batched GEMM (tensor/gemm.h: packed AVX-512 kernel for float32, Eigen for float64).
 #include <omp.h>
 
 #include <algorithm>
+#include <type_traits>
+
+#include "tensor/gemm.h"
 
 #include "tensor/autograd.h"
 #include "tensor/ops.h"
@@ -12,49 +14,18 @@ namespace sfa {
 
 namespace {
 
-// C[M,N] (+)= op(A) · op(B) on the calling thread; A is [M,K] row-major (or [K,M] when ta), B is [K,N]
-// (or [N,K] when tb).
-template <class T>
-void gemm_serial(bool ta, bool tb, int64_t M, int64_t N, int64_t K, const T* A, int64_t lda, const T* B, T* C,
-                 bool accumulate) {
-  using Mat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  using Stride = Eigen::OuterStride<>;
-  // A row block of op(A): when ta, rows of op(A) are columns of the stored [K, lda] matrix.
-  Eigen::Map<const Mat, 0, Stride> a(A, ta ? K : M, ta ? M : K, Stride(lda));
-  Eigen::Map<const Mat> b(B, tb ? N : K, tb ? K : N);
-  Eigen::Map<Mat> c(C, M, N);
-  if (!accumulate) c.setZero();
-  if (!ta && !tb) c.noalias() += a * b;
-  else if (ta && !tb) c.noalias() += a.transpose() * b;
-  else if (!ta && tb) c.noalias() += a * b.transpose();
-  else c.noalias() += a.transpose() * b.transpose();
-}
-
-// Threads split the rows of C into contiguous blocks; each block is one single-threaded Eigen GEMM (packing B
-// per thread costs O(K·N), small next to the O(M·N·K / threads) product). Threads never share an output row,
-// so no synchronisation inside the product, and small products stay on one thread.
+// C[M,N] = op(A) · op(B), all operands contiguous row-major (tensor/gemm.h does the work).
 template <class T>
 void gemm(bool ta, bool tb, int64_t M, int64_t N, int64_t K, const T* A, const T* B, T* C, bool accumulate) {
-  const int64_t lda = ta ? M : K;
-  const double flops = 2.0 * M * N * K;
-  int threads = omp_in_parallel() ? 1 : omp_get_max_threads();
-  if (flops < 4e6) threads = 1;
-  threads = (int)std::min<int64_t>(threads, std::max<int64_t>(1, M / 32));
-  if (threads <= 1) {
-    gemm_serial<T>(ta, tb, M, N, K, A, lda, B, C, accumulate);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  {
-    const int64_t nt = omp_get_num_threads(), t = omp_get_thread_num();
-    // Row blocks rounded to multiples of 16 keep the micro-kernel's panels full.
-    const int64_t rows = ((M + nt - 1) / nt + 15) / 16 * 16;
-    const int64_t r0 = std::min(M, t * rows), r1 = std::min(M, r0 + rows);
-    if (r0 < r1) {
-      const T* Ablk = ta ? A + r0 : A + r0 * lda;
-      gemm_serial<T>(ta, tb, r1 - r0, N, K, Ablk, lda, B, C + r0 * N, accumulate);
-    }
-  }
+  const int64_t lda = ta ? M : K, ldb = tb ? K : N;
+  if constexpr (std::is_same_v<T, float>) gemm_f32(ta, tb, M, N, K, A, lda, B, ldb, C, N, accumulate);
+  else gemm_f64(ta, tb, M, N, K, A, lda, B, ldb, C, N, accumulate);
+}
+template <class T>
+void gemm_serial(bool ta, bool tb, int64_t M, int64_t N, int64_t K, const T* A, const T* B, T* C) {
+  const int64_t lda = ta ? M : K, ldb = tb ? K : N;
+  if constexpr (std::is_same_v<T, float>) gemm_f32_serial(ta, tb, M, N, K, A, lda, B, ldb, C, N, false);
+  else gemm_f64(ta, tb, M, N, K, A, lda, B, ldb, C, N, false);
 }
 
 // `count` independent GEMMs; small ones run one per thread (Eigen stays single-threaded inside OpenMP regions),
@@ -66,7 +37,7 @@ void batched_gemm(int64_t count, bool ta, bool tb, int64_t M, int64_t N, int64_t
   if (count > 1 && small) {
 #pragma omp parallel for schedule(static)
     for (int64_t i = 0; i < count; ++i)
-      gemm_serial<T>(ta, tb, M, N, K, A + i * sA, ta ? M : K, B + i * sB, C + i * sC, false);
+      gemm_serial<T>(ta, tb, M, N, K, A + i * sA, B + i * sB, C + i * sC);
   } else {
     for (int64_t i = 0; i < count; ++i) gemm<T>(ta, tb, M, N, K, A + i * sA, B + i * sB, C + i * sC, false);
   }

@@ -154,8 +154,12 @@ Conv3dGeometry Conv3dGeometry::make(const std::string& who, int64_t batch, int64
   return g;
 }
 
+namespace {
+
+// ---- im2col path (any stride) ----
+
 template <typename T>
-void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+void im2col_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
   const int64_t rows = g.in_channels * g.kernel_volume(), OS = g.out_spatial();
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
@@ -179,7 +183,7 @@ void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bi
 }
 
 template <typename T>
-void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
+void gather_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
   const int64_t kv = g.kernel_volume(), rows = g.out_channels * kv, IS = g.in_spatial();
   // wg[ci][co*kv + k] = w[co][ci][k]: read as column-major rows x Cin.
   std::vector<T> wg(static_cast<size_t>(g.weight_numel()));
@@ -204,7 +208,7 @@ void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
 }
 
 template <typename T>
-void conv3d_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw, T* gb) {
+void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw) {
   const int64_t rows = g.in_channels * g.kernel_volume(), OS = g.out_spatial(), wn = g.weight_numel();
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
@@ -233,17 +237,206 @@ void conv3d_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T*
     const T* src = partial.data() + c * wn;
     for (int64_t i = 0; i < wn; ++i) gw[i] += src[i];
   }
-  if (gb) {
+}
+
+// ---- implicit-GEMM path (stride 1) ----
+// With the input zero-padded once into Xp [Cin][Dp][Hp][Wp] (+ slack), the output at "extended" index
+// q = od*Hp*Wp + oh*Wp + ow reads Xp[ci][q + kd*Hp*Wp + kh*Wp + kw]: for one kernel tap the T x Cin block of
+// inputs of a tile of q is a strided view of Xp, so y_tile += view_tap * w_tap is a plain GEMM with no column
+// buffer at all. Positions with oh >= OH or ow >= OW are junk (computed, then dropped): (Hp*Wp)/(OH*OW) extra
+// work, 4% at 96^3 and 9% at 48^3, against the im2col copy they save.
+
+struct PaddedLayout {
+  int64_t dp, hp, wp, hwp, plane;  // plane: elements per channel, including the slack read by the last taps
+};
+
+PaddedLayout padded_layout(const Conv3dGeometry& g) {
+  PaddedLayout l;
+  l.dp = g.in_d + 2 * g.padding;
+  l.hp = g.in_h + 2 * g.padding;
+  l.wp = g.in_w + 2 * g.padding;
+  l.hwp = l.hp * l.wp;
+  l.plane = l.dp * l.hwp + (g.kernel - 1) * (l.wp + 1);
+  return l;
+}
+
+// Xp for all images: [N][C][plane], zero outside the copied interior.
+template <typename T>
+std::vector<T> pad_input(const Conv3dGeometry& g, const PaddedLayout& l, const T* x) {
+  std::vector<T> xp(static_cast<size_t>(g.batch * g.in_channels * l.plane), T(0));
+  const int64_t p = g.padding;
 #pragma omp parallel for schedule(static)
-    for (int64_t co = 0; co < g.out_channels; ++co) {
-      double sum = 0;  // double: a 96^3 sum in float would lose digits
-      for (int64_t n = 0; n < g.batch; ++n) {
-        const T* src = gy + (n * g.out_channels + co) * OS;
-        for (int64_t p = 0; p < OS; ++p) sum += src[p];
+  for (int64_t nc = 0; nc < g.batch * g.in_channels; ++nc)
+    for (int64_t d = 0; d < g.in_d; ++d)
+      for (int64_t h = 0; h < g.in_h; ++h) {
+        const T* src = x + ((nc * g.in_d + d) * g.in_h + h) * g.in_w;
+        std::copy(src, src + g.in_w, xp.data() + nc * l.plane + (d + p) * l.hwp + (h + p) * l.wp + p);
       }
-      gb[co] = static_cast<T>(sum);
+  return xp;
+}
+
+// Positions per implicit-GEMM tile: keeps the T x Cout accumulator around 128 KB.
+int64_t implicit_tile(int64_t out_channels) {
+  return std::clamp<int64_t>(32768 / std::max<int64_t>(out_channels, 1) / 16 * 16, 256, 2048);
+}
+
+// w [Cout][Cin][taps] -> per tap a column-major Cin x Cout block: wk[(tap*Cout + co)*Cin + ci].
+template <typename T>
+std::vector<T> weight_per_tap(const Conv3dGeometry& g, const T* w) {
+  const int64_t kv = g.kernel_volume(), cin = g.in_channels, cout = g.out_channels;
+  std::vector<T> wk(static_cast<size_t>(g.weight_numel()));
+  for (int64_t co = 0; co < cout; ++co)
+    for (int64_t ci = 0; ci < cin; ++ci)
+      for (int64_t t = 0; t < kv; ++t) wk[(t * cout + co) * cin + ci] = w[(co * cin + ci) * kv + t];
+  return wk;
+}
+
+template <typename T>
+void implicit_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+  const PaddedLayout l = padded_layout(g);
+  const std::vector<T> xp = pad_input(g, l, x);
+  const std::vector<T> wk = weight_per_tap(g, w);
+  const int64_t k = g.kernel, cin = g.in_channels, cout = g.out_channels;
+  const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial();
+  const int64_t QS = g.out_d * l.hwp, tile = implicit_tile(cout);
+  const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+#pragma omp parallel
+  {
+    T* acc = thread_scratch<T>(static_cast<size_t>(tile * cout));
+#pragma omp for schedule(dynamic, 1)
+    for (int64_t it = 0; it < n_tiles; ++it) {
+      const int64_t n = it / tiles_per_image, q0 = (it % tiles_per_image) * tile, cols = std::min(tile, QS - q0);
+      const T* xn = xp.data() + n * cin * l.plane;
+      Eigen::Map<ColMat<T>> yt(acc, cols, cout);
+      for (int64_t kd = 0; kd < k; ++kd)
+        for (int64_t kh = 0; kh < k; ++kh)
+          for (int64_t kw = 0; kw < k; ++kw) {
+            const int64_t tap = (kd * k + kh) * k + kw;
+            const Eigen::Map<const ColMat<T>, 0, Outer> a(xn + kd * l.hwp + kh * l.wp + kw + q0, cols, cin,
+                                                          Outer(l.plane));
+            const Eigen::Map<const ColMat<T>> b(wk.data() + tap * cin * cout, cin, cout);
+            if (tap == 0)
+              yt.noalias() = a * b;
+            else
+              yt.noalias() += a * b;
+          }
+      // Keep the valid positions, run by run along the padded width.
+      for (int64_t t = 0; t < cols;) {
+        const int64_t q = q0 + t, od = q / l.hwp, oh = (q % l.hwp) / l.wp, ow = q % l.wp;
+        const int64_t run = std::min(l.wp - ow, cols - t);
+        if (oh < g.out_h && ow < g.out_w) {
+          const int64_t m = std::min(run, g.out_w - ow);
+          for (int64_t co = 0; co < cout; ++co) {
+            T* dst = y + (n * cout + co) * OS + od * OHW + oh * g.out_w + ow;
+            const T* src = acc + co * cols + t;
+            const T b = bias ? bias[co] : T(0);
+            for (int64_t j = 0; j < m; ++j) dst[j] = src[j] + b;
+          }
+        }
+        t += run;
+      }
     }
   }
+}
+
+// gw[co][ci][tap] = sum_q Xp[ci][q + off(tap)] * gy_ext[co][q], with gy_ext = gy on the extended grid (zero at the
+// junk positions). Fixed chunks of tiles hold partial sums, added in chunk order.
+template <typename T>
+void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw) {
+  const PaddedLayout l = padded_layout(g);
+  const std::vector<T> xp = pad_input(g, l, x);
+  const int64_t k = g.kernel, kv = g.kernel_volume(), cin = g.in_channels, cout = g.out_channels;
+  const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial(), QS = g.out_d * l.hwp;
+  std::vector<T> gy_ext(static_cast<size_t>(g.batch * cout * QS), T(0));
+#pragma omp parallel for schedule(static)
+  for (int64_t nc = 0; nc < g.batch * cout; ++nc)
+    for (int64_t od = 0; od < g.out_d; ++od)
+      for (int64_t oh = 0; oh < g.out_h; ++oh) {
+        const T* src = gy + nc * OS + od * OHW + oh * g.out_w;
+        std::copy(src, src + g.out_w, gy_ext.data() + nc * QS + od * l.hwp + oh * l.wp);
+      }
+  const int64_t tile = implicit_tile(cout);
+  const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+  const int64_t n_chunks = std::min<int64_t>(n_tiles, 32), wn = g.weight_numel();
+  std::vector<T> partial(static_cast<size_t>(n_chunks * wn));  // per chunk: per tap a Cin x Cout block
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t c = 0; c < n_chunks; ++c) {
+    T* part = partial.data() + c * wn;
+    std::fill(part, part + wn, T(0));
+    for (int64_t it = c * n_tiles / n_chunks; it < (c + 1) * n_tiles / n_chunks; ++it) {
+      const int64_t n = it / tiles_per_image, q0 = (it % tiles_per_image) * tile, cols = std::min(tile, QS - q0);
+      const T* xn = xp.data() + n * cin * l.plane;
+      const Eigen::Map<const ColMat<T>, 0, Outer> gyt(gy_ext.data() + n * cout * QS + q0, cols, cout, Outer(QS));
+      for (int64_t kd = 0; kd < k; ++kd)
+        for (int64_t kh = 0; kh < k; ++kh)
+          for (int64_t kw = 0; kw < k; ++kw) {
+            const int64_t tap = (kd * k + kh) * k + kw;
+            const Eigen::Map<const ColMat<T>, 0, Outer> a(xn + kd * l.hwp + kh * l.wp + kw + q0, cols, cin,
+                                                          Outer(l.plane));
+            Eigen::Map<ColMat<T>> acc(part + tap * cin * cout, cin, cout);
+            acc.noalias() += a.transpose() * gyt;
+          }
+    }
+  }
+  for (int64_t co = 0; co < cout; ++co)
+    for (int64_t ci = 0; ci < cin; ++ci)
+      for (int64_t t = 0; t < kv; ++t) {
+        T sum = T(0);
+        for (int64_t c = 0; c < n_chunks; ++c) sum += partial[c * wn + (t * cout + co) * cin + ci];
+        gw[(co * cin + ci) * kv + t] = sum;
+      }
+}
+
+template <typename T>
+void bias_gradient(const Conv3dGeometry& g, const T* gy, T* gb) {
+  const int64_t OS = g.out_spatial();
+#pragma omp parallel for schedule(static)
+  for (int64_t co = 0; co < g.out_channels; ++co) {
+    double sum = 0;  // double: a 96^3 sum in float would lose digits
+    for (int64_t n = 0; n < g.batch; ++n) {
+      const T* src = gy + (n * g.out_channels + co) * OS;
+      for (int64_t p = 0; p < OS; ++p) sum += src[p];
+    }
+    gb[co] = static_cast<T>(sum);
+  }
+}
+
+}  // namespace
+
+template <typename T>
+void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+  if (g.stride == 1)
+    implicit_forward(g, x, w, bias, y);
+  else
+    im2col_forward(g, x, w, bias, y);
+}
+
+template <typename T>
+void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
+  if (g.stride == 1 && g.padding <= g.kernel - 1) {
+    // Stride 1: the input gradient is the convolution of gy, padded by k-1-p, with the kernel flipped on all
+    // three axes and its channel dims swapped.
+    const auto gt = Conv3dGeometry::make("conv3d backward", g.batch, g.out_channels, g.in_channels, g.out_d, g.out_h,
+                                         g.out_w, g.kernel, 1, g.kernel - 1 - g.padding);
+    const int64_t kv = g.kernel_volume();
+    std::vector<T> wf(static_cast<size_t>(g.weight_numel()));
+    for (int64_t co = 0; co < g.out_channels; ++co)
+      for (int64_t ci = 0; ci < g.in_channels; ++ci)
+        for (int64_t t = 0; t < kv; ++t)
+          wf[(ci * g.out_channels + co) * kv + (kv - 1 - t)] = w[(co * g.in_channels + ci) * kv + t];
+    implicit_forward<T>(gt, gy, wf.data(), nullptr, gx);
+  } else {
+    gather_backward_input(g, gy, w, gx);
+  }
+}
+
+template <typename T>
+void conv3d_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw, T* gb) {
+  if (g.stride == 1)
+    implicit_backward_weight(g, x, gy, gw);
+  else
+    im2col_backward_weight(g, x, gy, gw);
+  if (gb) bias_gradient(g, gy, gb);
 }
 
 #define SFA_CONV3D_INSTANTIATE(T)                                                                   \

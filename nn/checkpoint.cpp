@@ -1,0 +1,337 @@
+#include "nn/checkpoint.h"
+
+#include <hdf5.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+namespace sfa::nn {
+
+namespace {
+
+constexpr const char* kFormat = "sfa-checkpoint";
+
+// HDF5 prints its error stack to stderr by default; we report through exceptions instead.
+void quiet_hdf5() {
+  static const bool done = [] {
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+    return true;
+  }();
+  (void)done;
+}
+
+// The most specific message on HDF5's current error stack ("truncated file: eof = ...", ...).
+std::string hdf5_detail() {
+  std::string deepest;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
+        if (n == 0 && e->desc) *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &deepest);
+  H5Eclear2(H5E_DEFAULT);
+  return deepest.empty() ? "" : " (HDF5: " + deepest + ")";
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("checkpoint " + path + ": " + what + hdf5_detail());
+}
+
+// Owns an HDF5 id and closes it with the matching H5?close.
+class H5Id {
+ public:
+  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  ~H5Id() {
+    if (id_ >= 0) close_(id_);
+  }
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+  H5Id(H5Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  hid_t get() const { return id_; }
+  bool ok() const { return id_ >= 0; }
+  void close(const std::string& path, const char* what) {
+    const hid_t id = id_;
+    id_ = -1;
+    if (close_(id) < 0) fail(path, what);
+  }
+
+ private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+H5Id checked(hid_t id, herr_t (*close)(hid_t), const std::string& path, const std::string& what) {
+  if (id < 0) fail(path, what);
+  return H5Id(id, close);
+}
+
+hid_t file_type(DType d) {
+  switch (d) {
+    case DType::F32: return H5T_IEEE_F32LE;
+    case DType::F64: return H5T_IEEE_F64LE;
+    default: return H5T_STD_I64LE;
+  }
+}
+hid_t memory_type(DType d) {
+  switch (d) {
+    case DType::F32: return H5T_NATIVE_FLOAT;
+    case DType::F64: return H5T_NATIVE_DOUBLE;
+    default: return H5T_NATIVE_INT64;
+  }
+}
+
+// Untyped view of a tensor's elements (Tensor::data<T> checks T against the dtype).
+void* raw(const Tensor& t) {
+  Tensor h = t;
+  return dispatch_all(t.dtype(), [&](auto tag) -> void* { return h.data<decltype(tag)>(); });
+}
+
+// ---- attributes -------------------------------------------------------------------------------------------
+
+void write_string_attr(hid_t obj, const char* name, const std::string& value, const std::string& path) {
+  H5Id type = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
+  H5Tset_size(type.get(), std::max<size_t>(value.size(), 1));
+  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
+  H5Id space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
+  H5Id attr = checked(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
+                      std::string("cannot create attribute ") + name);
+  const std::string stored = value.empty() ? std::string(1, '\0') : value;
+  if (H5Awrite(attr.get(), type.get(), stored.data()) < 0) fail(path, std::string("cannot write attribute ") + name);
+}
+
+template <class T>
+void write_scalar_attr(hid_t obj, const char* name, T value, hid_t ftype, hid_t mtype, const std::string& path) {
+  H5Id space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
+  H5Id attr = checked(H5Acreate2(obj, name, ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
+                      std::string("cannot create attribute ") + name);
+  if (H5Awrite(attr.get(), mtype, &value) < 0) fail(path, std::string("cannot write attribute ") + name);
+}
+
+bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
+
+// Fixed-length (ours) or variable-length (h5py's default) string attribute.
+std::string read_string_attr(hid_t obj, const char* name, const std::string& path) {
+  H5Id attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
+  H5Id type = checked(H5Aget_type(attr.get()), H5Tclose, path, std::string("attribute ") + name);
+  if (H5Tget_class(type.get()) != H5T_STRING) fail(path, std::string("attribute ") + name + " is not a string");
+  if (H5Tis_variable_str(type.get()) > 0) {
+    H5Id mtype = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
+    H5Tset_size(mtype.get(), H5T_VARIABLE);
+    char* s = nullptr;
+    if (H5Aread(attr.get(), mtype.get(), &s) < 0) fail(path, std::string("cannot read attribute ") + name);
+    std::string out = s ? s : "";
+    H5free_memory(s);
+    return out;
+  }
+  const size_t n = H5Tget_size(type.get());
+  std::vector<char> buf(n + 1, '\0');
+  if (H5Aread(attr.get(), type.get(), buf.data()) < 0) fail(path, std::string("cannot read attribute ") + name);
+  return std::string(buf.data(), strnlen(buf.data(), n));
+}
+
+template <class T>
+T read_scalar_attr(hid_t obj, const char* name, hid_t mtype, const std::string& path) {
+  H5Id attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
+  T v{};
+  if (H5Aread(attr.get(), mtype, &v) < 0) fail(path, std::string("cannot read attribute ") + name + " as a number");
+  return v;
+}
+
+// ---- datasets ---------------------------------------------------------------------------------------------
+
+void write_tensor(hid_t group, const std::string& name, const Tensor& t, const std::string& path) {
+  if (name.empty() || name.find('/') != std::string::npos)
+    fail(path, "tensor name '" + name + "' is empty or contains '/'");
+  std::vector<hsize_t> dims(t.shape().begin(), t.shape().end());
+  H5Id space = checked(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
+                       H5Sclose, path, "dataspace for " + name);
+  H5Id ds = checked(H5Dcreate2(group, name.c_str(), file_type(t.dtype()), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+                               H5P_DEFAULT),
+                    H5Dclose, path, "cannot create dataset " + name);
+  if (t.numel() > 0 && H5Dwrite(ds.get(), memory_type(t.dtype()), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
+    fail(path, "cannot write dataset " + name);
+}
+
+std::vector<std::string> member_names(hid_t group, const std::string& path, const std::string& gname) {
+  H5G_info_t info;
+  if (H5Gget_info(group, &info) < 0) fail(path, "cannot list group " + gname);
+  std::vector<std::string> names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (n < 0) fail(path, "cannot list group " + gname);
+    std::string s(n + 1, '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), n + 1, H5P_DEFAULT);
+    s.resize(n);
+    names.push_back(s);
+  }
+  return names;
+}
+
+// A dataset's shape and dtype as stored.
+struct StoredInfo {
+  Shape shape;
+  DType dtype;
+  bool supported = true;
+};
+StoredInfo stored_info(hid_t ds, const std::string& path, const std::string& name) {
+  StoredInfo info;
+  H5Id space = checked(H5Dget_space(ds), H5Sclose, path, "dataspace of " + name);
+  const int nd = H5Sget_simple_extent_ndims(space.get());
+  if (nd < 0) fail(path, "dataspace of " + name);
+  std::vector<hsize_t> dims(nd);
+  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  info.shape.assign(dims.begin(), dims.end());
+  H5Id type = checked(H5Dget_type(ds), H5Tclose, path, "datatype of " + name);
+  const H5T_class_t cls = H5Tget_class(type.get());
+  const size_t size = H5Tget_size(type.get());
+  if (cls == H5T_FLOAT && size == 4) info.dtype = DType::F32;
+  else if (cls == H5T_FLOAT && size == 8) info.dtype = DType::F64;
+  else if (cls == H5T_INTEGER && size == 8) info.dtype = DType::I64;
+  else info.supported = false;
+  if ((int)info.shape.size() > kMaxDims) info.supported = false;
+  return info;
+}
+
+// Reads every dataset of a group into new tensors (names in HDF5's name order).
+NamedTensors read_group(hid_t file, const char* gname, const std::string& path) {
+  H5Id group = checked(H5Gopen2(file, gname, H5P_DEFAULT), H5Gclose, path, std::string("no group ") + gname);
+  NamedTensors out;
+  for (const std::string& name : member_names(group.get(), path, gname)) {
+    H5Id ds = checked(H5Dopen2(group.get(), name.c_str(), H5P_DEFAULT), H5Dclose, path,
+                      std::string("cannot open ") + gname + "/" + name + " as a dataset");
+    const StoredInfo info = stored_info(ds.get(), path, name);
+    if (!info.supported)
+      fail(path, std::string(gname) + "/" + name + " has an unsupported datatype or rank (float32/float64/int64, ≤ 6 dims)");
+    Tensor t = Tensor::empty(info.shape, info.dtype);
+    if (t.numel() > 0 && H5Dread(ds.get(), memory_type(info.dtype), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
+      fail(path, std::string("cannot read ") + gname + "/" + name + " (corrupted or truncated file?)");
+    out.emplace_back(name, t);
+  }
+  return out;
+}
+
+H5Id open_checked(const std::string& path) {
+  quiet_hdf5();
+  if (access(path.c_str(), R_OK) != 0) fail(path, "cannot read the file (missing or no permission)");
+  const htri_t is = H5Fis_hdf5(path.c_str());
+  if (is == 0) fail(path, "not an HDF5 file");
+  if (is < 0) fail(path, "cannot be read as HDF5 (truncated or corrupted?)");
+  H5Id file = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+                      "cannot open (truncated or corrupted HDF5 file?)");
+  if (!has_attr(file.get(), "format") || read_string_attr(file.get(), "format", path) != kFormat)
+    fail(path, std::string("not an sfa checkpoint (no format = \"") + kFormat + "\" attribute)");
+  if (!has_attr(file.get(), "format_version")) fail(path, "has no format_version attribute");
+  const int64_t version = read_scalar_attr<int64_t>(file.get(), "format_version", H5T_NATIVE_INT64, path);
+  if (version != kCheckpointFormatVersion)
+    fail(path, "format_version " + std::to_string(version) + ", this build reads version " +
+                   std::to_string(kCheckpointFormatVersion));
+  return file;
+}
+
+CheckpointMeta read_meta(hid_t file, const std::string& path) {
+  CheckpointMeta m;
+  m.config = has_attr(file, "config") ? read_string_attr(file, "config", path) : "";
+  m.train_step = has_attr(file, "train_step") ? read_scalar_attr<int64_t>(file, "train_step", H5T_NATIVE_INT64, path) : -1;
+  m.has_optimizer = H5Lexists(file, "optimizer", H5P_DEFAULT) > 0;
+  return m;
+}
+
+std::string describe(const Tensor& t) { return std::string(dtype_name(t.dtype())) + " " + shape_str(t.shape()); }
+
+}  // namespace
+
+void save_checkpoint(const std::string& path, const Module& model, const CheckpointMeta& meta,
+                     const Optimizer* optimizer) {
+  quiet_hdf5();
+  const std::string tmp = path + ".tmp-" + std::to_string(getpid());
+  try {
+    H5Id file = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path,
+                        "cannot create temporary file " + tmp);
+    write_string_attr(file.get(), "format", kFormat, path);
+    write_scalar_attr<int64_t>(file.get(), "format_version", kCheckpointFormatVersion, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
+    write_string_attr(file.get(), "config", meta.config, path);
+    write_scalar_attr<int64_t>(file.get(), "train_step", meta.train_step, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
+    {
+      H5Id g = checked(H5Gcreate2(file.get(), "model", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path, "group model");
+      for (auto& [name, t] : model.named_parameters()) write_tensor(g.get(), name, t, path);
+      for (auto& [name, t] : model.named_buffers()) write_tensor(g.get(), name, t, path);
+    }
+    if (optimizer) {
+      H5Id g = checked(H5Gcreate2(file.get(), "optimizer", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path,
+                       "group optimizer");
+      write_string_attr(g.get(), "kind", optimizer->kind(), path);
+      write_scalar_attr<double>(g.get(), "lr", optimizer->lr(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, path);
+      for (auto& [name, t] : optimizer->state()) write_tensor(g.get(), name, t, path);
+    }
+    if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) fail(path, "cannot flush " + tmp);
+    file.close(path, "cannot close the temporary file");
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+      throw std::runtime_error("checkpoint " + path + ": cannot rename " + tmp + " to it: " + std::strerror(errno));
+  } catch (...) {
+    std::remove(tmp.c_str());
+    throw;
+  }
+}
+
+CheckpointMeta read_checkpoint_meta(const std::string& path) {
+  H5Id file = open_checked(path);
+  return read_meta(file.get(), path);
+}
+
+CheckpointMeta load_checkpoint(const std::string& path, Module& model, Optimizer* optimizer) {
+  H5Id file = open_checked(path);
+  const CheckpointMeta meta = read_meta(file.get(), path);
+  if (H5Lexists(file.get(), "model", H5P_DEFAULT) <= 0) fail(path, "has no /model group");
+  const NamedTensors stored = read_group(file.get(), "model", path);
+  std::map<std::string, const Tensor*> by_name, source;
+  for (auto& [n, t] : stored) by_name[n] = source[n] = &t;
+
+  NamedTensors targets = model.named_parameters();
+  for (auto& nb : model.named_buffers()) targets.push_back(nb);
+  std::vector<std::string> problems;
+  for (auto& [name, t] : targets) {
+    auto it = by_name.find(name);
+    if (it == by_name.end()) {
+      problems.push_back("missing '" + name + "' (model has " + describe(t) + ")");
+    } else {
+      if (it->second->shape() != t.shape() || it->second->dtype() != t.dtype())
+        problems.push_back("'" + name + "': file has " + describe(*it->second) + ", model has " + describe(t));
+      by_name.erase(it);
+    }
+  }
+  for (auto& [name, t] : by_name) problems.push_back("unexpected '" + name + "' (" + describe(*t) + ")");
+  if (!problems.empty()) {
+    std::string msg = "checkpoint " + path + ": does not match the model (" + std::to_string(problems.size()) +
+                      " mismatches):";
+    for (auto& p : problems) msg += "\n  " + p;
+    throw std::invalid_argument(msg);
+  }
+
+  NamedTensors opt_state;
+  double opt_lr = 0;
+  if (optimizer) {
+    if (!meta.has_optimizer) fail(path, "has no optimizer state (saved without an optimizer)");
+    H5Id g = checked(H5Gopen2(file.get(), "optimizer", H5P_DEFAULT), H5Gclose, path, "group optimizer");
+    const std::string kind = read_string_attr(g.get(), "kind", path);
+    if (kind != optimizer->kind())
+      fail(path, "optimizer state is for '" + kind + "', the optimizer is '" + optimizer->kind() + "'");
+    opt_lr = read_scalar_attr<double>(g.get(), "lr", H5T_NATIVE_DOUBLE, path);
+    opt_state = read_group(file.get(), "optimizer", path);
+  }
+  // Everything is read and checked: now write into the live tensors.
+  if (optimizer) {
+    optimizer->load_state(opt_state, "checkpoint " + path + " /optimizer");
+    optimizer->set_lr(opt_lr);
+  }
+  for (auto& [name, t] : targets) {
+    std::memcpy(raw(t), raw(*source.at(name)), t.numel() * dtype_size(t.dtype()));
+  }
+  return meta;
+}
+
+}  // namespace sfa::nn

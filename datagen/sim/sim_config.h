@@ -17,10 +17,15 @@ struct SimConfig {
   double helper_mass = 1e-3;        // links without geometry (PartNet's link_N_helper) get this mass
 
   // Joint damping: generalised force -joint_damping * qdot (per rad/s for revolute, per unit/s for prismatic).
+  // Applied explicitly each step, which is stable only while joint_damping * time_step / inertia < 2; so each
+  // joint's inertia (its subtree's, about its axis, or its subtree's mass for prismatic) is raised to at least
+  // armature_factor * joint_damping * time_step by making its child link heavier, like MuJoCo's armature. That only
+  // shortens nothing-but-tiny parts' time constants; the quasi-static speed force x lever / damping is unchanged.
   double joint_damping = 2.0;
+  double armature_factor = 2.0;
   // Joint friction: a zero-velocity btMultiBodyJointMotor whose impulse is capped at joint_friction * time_step,
   // i.e. at most this much torque / force; keeps parts from creeping once the push stops.
-  double joint_friction = 0.05;
+  double joint_friction = 0.005;
 
   // Push action: a force of push_force along the push direction at the push point, for push_steps steps, then
   // settle_steps steps without force; joint velocities are zeroed afterwards (the object has settled).

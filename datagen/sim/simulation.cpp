@@ -110,6 +110,7 @@ struct Simulation::Impl {
     order_links();
     inertia.reserve(obj.links.size());
     for (const auto& link : obj.links) inertia.push_back(box_inertia(link, cfg));
+    add_armature();
 
     collision_config = std::make_unique<btDefaultCollisionConfiguration>();
     dispatcher = std::make_unique<btCollisionDispatcher>(collision_config.get());
@@ -161,6 +162,58 @@ struct Simulation::Impl {
       if (mb_index_of_link[l] == -2)
         throw std::invalid_argument("Simulation: object '" + obj.id + "' link '" + obj.links[l].name +
                                     "' is not connected to the root");
+  }
+
+  // True when `link` is `ancestor` or below it.
+  bool in_subtree(int link, int ancestor) const {
+    for (int l = link; l >= 0;) {
+      if (l == ancestor) return true;
+      const int j = obj.links[l].parent_joint;
+      if (j < 0) return false;
+      l = obj.joints[j].parent_link;
+    }
+    return false;
+  }
+
+  // Inertia of joint j's subtree about the joint axis at the rest state (other joints locked), or its mass for a
+  // prismatic joint; also returns the child link's own share.
+  std::pair<double, double> joint_inertia(size_t j, const std::vector<Eigen::Isometry3d>& rest) const {
+    const Joint& joint = obj.joints[j];
+    const Eigen::Isometry3d frame = rest[joint.parent_link] * joint.origin;
+    const Eigen::Vector3d axis = (frame.linear() * joint.axis).normalized(), pivot = frame.translation();
+    double total = 0, child = 0;
+    for (size_t l = 0; l < obj.links.size(); ++l) {
+      if (!in_subtree(int(l), joint.child_link)) continue;
+      const LinkInertia& li = inertia[l];
+      double share = li.mass;
+      if (joint.type == JointType::Revolute) {
+        const Eigen::Vector3d a_local = rest[l].linear().transpose() * axis;
+        const Eigen::Vector3d r = rest[l] * li.com - pivot;
+        share = li.diagonal.dot(a_local.cwiseAbs2()) + li.mass * r.cross(axis).squaredNorm();
+      }
+      total += share;
+      if (int(l) == joint.child_link) child = share;
+    }
+    return {total, child};
+  }
+
+  // See SimConfig::armature_factor. Leaves first, so a parent's subtree sees its children's final masses.
+  void add_armature() {
+    const double minimum = cfg.armature_factor * cfg.joint_damping * cfg.time_step;
+    if (!(minimum > 0)) return;
+    std::vector<int> placed(obj.joints.size());
+    for (size_t j = 0; j < obj.joints.size(); ++j) placed[mb_index_of_joint[j]] = int(j);
+    const std::vector<Eigen::Isometry3d> rest = datagen::link_poses(obj, rest_state(obj));
+    for (auto it = placed.rbegin(); it != placed.rend(); ++it) {
+      const size_t j = size_t(*it);
+      if (!obj.joints[j].movable()) continue;
+      const auto [total, child] = joint_inertia(j, rest);
+      if (total >= minimum) continue;
+      LinkInertia& li = inertia[obj.joints[j].child_link];
+      const double factor = child > 0 ? (minimum - (total - child)) / child : minimum / std::max(total, 1e-12);
+      li.mass *= factor;
+      li.diagonal *= factor;
+    }
   }
 
   // Bullet link frames sit at each link's centre of mass with the link frame's orientation; the offsets below

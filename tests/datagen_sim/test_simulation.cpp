@@ -162,6 +162,59 @@ TEST(Simulation, LargerForceMovesFurther) {
   EXPECT_GT(strong_dq, weak_dq * 1.3);
 }
 
+// An axis-aligned box mesh [lo, hi] (12 triangles, one colour).
+Mesh box_mesh(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
+  Mesh m;
+  for (int i = 0; i < 8; ++i)
+    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
+  const int f[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                        {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  for (const auto& t : f) {
+    m.faces.emplace_back(t[0], t[1], t[2]);
+    m.face_colors.emplace_back(0.5f, 0.5f, 0.5f);
+  }
+  return m;
+}
+
+// A base plate with a small (0.1-sized, mass 1e-3) part on a prismatic joint along x and another on a revolute
+// joint about z, built in code. Such light parts are where explicit damping would go unstable (the armature).
+ArticulatedObject light_parts() {
+  ArticulatedObject obj;
+  obj.id = "light_parts";
+  obj.links.resize(3);
+  obj.links[0].visual = box_mesh({-1, -1, -1}, {1, 1, -0.9});
+  obj.links[1].visual = box_mesh({0, 0, 0}, {0.1, 0.1, 0.1});
+  obj.links[2].visual = box_mesh({0, -0.05, 0}, {0.1, 0.05, 0.1});
+  for (auto& l : obj.links) l.collision = {l.visual};
+  Joint slide{"slide", JointType::Prismatic, false, 0, 1, Eigen::Isometry3d::Identity(), Eigen::Vector3d::UnitX(),
+              -1.0, 1.0};
+  Joint hinge{"hinge", JointType::Revolute, false, 0, 2, Eigen::Isometry3d::Identity(), Eigen::Vector3d::UnitZ(),
+              -1.5, 1.5};
+  slide.origin.translation() = Eigen::Vector3d(-0.5, 0, 0);
+  hinge.origin.translation() = Eigen::Vector3d(0.5, 0, 0);
+  obj.joints = {slide, hinge};
+  obj.links[1].parent_joint = 0;
+  obj.links[2].parent_joint = 1;
+  return obj;
+}
+
+// A first-order (damping-dominated) joint driven by generalised force Q for time T moves Q*T/c in total once it
+// has settled; Coulomb friction f takes off about f*T/c. Light parts must follow that, not blow up.
+TEST(Simulation, LightPartsMoveQuasiStatically) {
+  Simulation sim(light_parts());
+  const SimConfig& c = sim.config();
+  const double T = c.push_steps * c.time_step;
+  const double expected = (c.push_force - c.joint_friction) * T / c.joint_damping;  // 0.2488
+  PushResult r = sim.push(1, {-0.4, 0.05, 0.05}, {1, 0, 0});
+  EXPECT_NEAR(r.dq[0], expected, 0.02 * expected);
+  EXPECT_EQ(r.dq[1], 0.0);
+  // The hinged part, pushed at lever 0.1 along +y: torque +z, so q grows (the sign a too-light part once flipped).
+  r = sim.push(2, {0.6, -0.05, 0.05}, {0, 1, 0});
+  EXPECT_GT(r.dq[1], 0.0);
+  EXPECT_LT(r.dq[1], 0.1 * T / c.joint_damping * 1.02);  // at most Q*T/c with Q = F * 0.1
+  EXPECT_GT(r.dq[1], 0.1 * T / c.joint_damping * 0.8);
+}
+
 TEST(Simulation, BadArguments) {
   Simulation sim(door());
   EXPECT_THROW(sim.push(kDoorFreeEdge, Eigen::Vector3d::Zero()), std::invalid_argument);

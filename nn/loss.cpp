@@ -95,6 +95,17 @@ Tensor bce_elementwise(const Tensor& x, const Tensor& y, const Tensor& pw) {
   });
 }
 
+// One element of the class dim: max m, e_c = exp(x_c − m) (written to `e`), returns Σ e_c. Exps in T precision
+// (expf for float32, the hot path), the sum in double.
+template <class T>
+double class_exps(const T* px, int64_t base, int64_t stride, int64_t C, T* e, T& m) {
+  m = px[base];
+  for (int64_t c = 1; c < C; ++c) m = std::max(m, px[base + c * stride]);
+  double s = 0;
+  for (int64_t c = 0; c < C; ++c) s += (e[c] = std::exp(px[base + c * stride] - m));
+  return s;
+}
+
 struct RowLayout {
   int64_t outer = 1, D = 1, inner = 1;
 };
@@ -260,15 +271,14 @@ Tensor cross_entropy(const Tensor& logits, const Tensor& target, const CrossEntr
     parallel_for(nblocks, 1, [&](int64_t bb, int64_t be) {
       for (int64_t blk = bb; blk < be; ++blk) {
         double sl = 0, sw = 0;
+        std::vector<T> ex(C);
         for (int64_t i = blk * kBlock, e = std::min(n, i + kBlock); i < e; ++i) {
           if (!counted[i]) continue;
           const int64_t base = (i / l.inner) * C * l.inner + i % l.inner;
-          double m = -INFINITY;
-          for (int64_t c = 0; c < C; ++c) m = std::max(m, (double)px[base + c * l.inner]);
-          double s = 0;
-          for (int64_t c = 0; c < C; ++c) s += std::exp((double)px[base + c * l.inner] - m);
+          T m;
+          const double s = class_exps(px, base, l.inner, C, ex.data(), m);
           const double wi = w[pt[i]];
-          sl += wi * (m + std::log(s) - (double)px[base + pt[i] * l.inner]);
+          sl += wi * ((double)m + std::log(s) - (double)px[base + pt[i] * l.inner]);
           sw += wi;
         }
         block_loss[blk] = sl, block_w[blk] = sw;
@@ -294,17 +304,15 @@ Tensor cross_entropy(const Tensor& logits, const Tensor& target, const CrossEntr
       const double gs = (double)g.data<T>()[0] * scale;
       const int64_t C = l.D, n = l.outer * l.inner;
       parallel_for(n, 4096, [&](int64_t b, int64_t e) {
+        std::vector<T> ex(C);
         for (int64_t i = b; i < e; ++i) {
           if (!counted[i]) continue;
           const int64_t base = (i / l.inner) * C * l.inner + i % l.inner;
-          double m = -INFINITY;
-          for (int64_t c = 0; c < C; ++c) m = std::max(m, (double)px[base + c * l.inner]);
-          double s = 0;
-          for (int64_t c = 0; c < C; ++c) s += std::exp((double)px[base + c * l.inner] - m);
+          T m;
+          const double s = class_exps(px, base, l.inner, C, ex.data(), m);
           const double k = gs * w[pt[i]] / s;
           for (int64_t c = 0; c < C; ++c)
-            po[base + c * l.inner] =
-                (T)(k * std::exp((double)px[base + c * l.inner] - m) - (c == pt[i] ? gs * w[pt[i]] : 0.0));
+            po[base + c * l.inner] = (T)(k * (double)ex[c] - (c == pt[i] ? gs * w[pt[i]] : 0.0));
         }
       });
     });

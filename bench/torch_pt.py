@@ -4,7 +4,7 @@
 The block is the one the golden fixtures come from (tests/fixtures/make_point_fixtures.py, the reference model
 with pointops written in PyTorch), in float32, train mode, one cloud of n points. Its kNN is the plain-PyTorch
 way: squared distances to all points by one GEMM and topk (once per layer, like sfa). Loss = sum(out * R).
-Prints `torch_s=<median seconds of one forward+backward> peak_rss_mb=<...>`.
+Prints `torch_s=<median wall seconds of one forward+backward> cpu_s=<median process CPU seconds> peak_rss_mb=<...>`.
 """
 import argparse
 import os
@@ -44,19 +44,21 @@ def main():
     x = torch.randn(a.points, a.channels, requires_grad=True)
     o = torch.tensor([a.points])
     R = torch.randn(a.points, a.channels)
-    times = []
+    times, cpu = [], []
     for rep in range(a.reps + 2):  # two warm-up runs
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = block(p, x, o)
         (out * R).sum().backward()
-        t = time.perf_counter() - t0
+        t, c = time.perf_counter() - t0, time.process_time() - c0
         if rep >= 2:
             times.append(t)
+            cpu.append(c)
         block.zero_grad()
         x.grad = None
     times.sort()
+    cpu.sort()
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    print("torch_s=%.6f peak_rss_mb=%.1f" % (times[len(times) // 2], rss))
+    print("torch_s=%.6f cpu_s=%.6f peak_rss_mb=%.1f" % (times[len(times) // 2], cpu[len(cpu) // 2], rss))
 
 
 if __name__ == "__main__":

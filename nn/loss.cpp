@@ -268,7 +268,8 @@ Tensor cross_entropy(const Tensor& logits, const Tensor& target, const CrossEntr
   dispatch_float(logits.dtype(), op, [&](auto tag) {
     using T = decltype(tag);
     const T* px = logits.data<T>();
-    parallel_for(nblocks, 1, [&](int64_t bb, int64_t be) {
+    // blocks are the unit of work: threads only from 8 blocks (32K elements) up
+    parallel_for(nblocks, 8, [&](int64_t bb, int64_t be) {
       for (int64_t blk = bb; blk < be; ++blk) {
         double sl = 0, sw = 0;
         std::vector<T> ex(C);

@@ -3,6 +3,8 @@
 // Fixtures: tests/data/nn_core_losses.txt from tests/fixtures/make_nn_core_fixtures.py.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "nn/init.h"
@@ -184,4 +186,26 @@ TEST(Losses, CrossEntropyEdgeCasesAndErrors) {
   EXPECT_THROW(bce_with_logits(Tensor::zeros({2, 3}), Tensor::zeros({3, 2})), std::invalid_argument);
   EXPECT_THROW(mse_loss(Tensor::zeros({2}), Tensor::zeros({3})), std::invalid_argument);
   EXPECT_THROW(cosine_loss(Tensor::zeros({2, 3}), Tensor::zeros({2, 3}), 1, Tensor::zeros({3})), std::invalid_argument);
+}
+
+TEST(Losses, CrossEntropyIsThreadCountIndependent) {
+  Rng rng(5);
+  const int64_t C = 7, S = 20 * 20 * 20;
+  Tensor x = Tensor::empty({1, C, 20, 20, 20});
+  normal_(x, 0, 3, rng);
+  std::vector<int64_t> t(S);
+  for (auto& v : t) v = rng.randint(C);
+  Tensor target = Tensor::from_vector(t, {1, 20, 20, 20});
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    Tensor xl = x.detach().clone().set_requires_grad(true);
+    Tensor l = cross_entropy(xl, target);
+    l.backward();
+    return std::make_pair(l.item(), xl.grad().to_vector<float>());
+  };
+  const int before = omp_get_max_threads();
+  const auto one = run(1), two = run(2);
+  omp_set_num_threads(before);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
 }

@@ -81,6 +81,11 @@ TEST(Optimizers, AdamMatchesPyTorch) {
     o.lr = 0.01, o.beta1 = 0.9, o.beta2 = 0.99, o.eps = 1e-6, o.weight_decay = 0.1;
     return std::make_unique<Adam>(p, o);
   });
+  check_three_steps("adam_big_eps", [](NamedTensors p) {
+    AdamOptions o;
+    o.lr = 0.05, o.eps = 0.1;
+    return std::make_unique<Adam>(p, o);
+  });
 }
 
 TEST(Optimizers, AdamWMatchesPyTorch) {

@@ -6,4 +6,5 @@ namespace CLI { class App; }
 
 namespace sfa {
 void add_info_command(CLI::App& app);   // app/info.cpp: build configuration, threads, SIMD
+void add_inspect_command(CLI::App& app);  // datagen/cli/inspect_cli.cpp: PNG of an object at three joint states
 }  // namespace sfa

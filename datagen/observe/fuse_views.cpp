@@ -19,8 +19,13 @@ LabeledCloud fuse_views(const std::vector<RenderedView>& views, const std::vecto
                                   std::to_string(cameras[c].intrinsics.height));
     for (int32_t f : view.face) hits += f >= 0;
   }
+  // Sized once and written by index: push_back into four vectors cost more than the back-projection itself.
   LabeledCloud cloud;
-  cloud.reserve(hits);
+  cloud.xyz.resize(hits);
+  cloud.rgb.resize(hits);
+  cloud.link.resize(hits);
+  cloud.camera.resize(hits);
+  size_t out = 0;
   for (size_t c = 0; c < views.size(); ++c) {
     const RenderedView& view = views[c];
     const CameraIntrinsics& k = cameras[c].intrinsics;
@@ -33,7 +38,11 @@ LabeledCloud fuse_views(const std::vector<RenderedView>& views, const std::vecto
         if (view.face[p] < 0) continue;
         const float z = view.depth[p];
         const Eigen::Vector3f p_cam((u + 0.5f - cx) * inv_fx * z, (v + 0.5f - cy) * inv_fy * z, z);
-        cloud.push_back(world_from_camera * p_cam, view.rgb[p], view.link[p], static_cast<int32_t>(c));
+        cloud.xyz[out] = world_from_camera * p_cam;
+        cloud.rgb[out] = view.rgb[p];
+        cloud.link[out] = view.link[p];
+        cloud.camera[out] = static_cast<int32_t>(c);
+        ++out;
       }
   }
   return cloud;

@@ -3,17 +3,22 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <unordered_map>
 
 namespace sfa::datagen {
 namespace {
 
-// Cell of each point, numbered by first appearance; returns the number of cells.
+// Cell of each point, numbered by first appearance; returns the number of cells. Open addressing with linear
+// probing: std::unordered_map's node allocations were most of this stage's time.
 size_t assign_cells(const LabeledCloud& cloud, float leaf, std::vector<uint32_t>& cell_of_point) {
-  std::unordered_map<uint64_t, uint32_t> cell_ids;
-  cell_ids.reserve(cloud.size());
+  int bits = 10;
+  while ((size_t{1} << bits) < 2 * cloud.size()) ++bits;
+  const size_t capacity = size_t{1} << bits;
+  constexpr uint64_t kEmpty = ~uint64_t{0};
+  std::vector<uint64_t> keys(capacity, kEmpty);
+  std::vector<uint32_t> ids(capacity);
   cell_of_point.resize(cloud.size());
   const float inv_leaf = 1.0f / leaf;
+  uint32_t cells = 0;
   for (size_t i = 0; i < cloud.size(); ++i) {
     // 21 bits per axis with an offset: exact for |coordinate| < 2^20 leaves, far beyond the scene.
     uint64_t key = 0;
@@ -21,10 +26,15 @@ size_t assign_cells(const LabeledCloud& cloud, float leaf, std::vector<uint32_t>
       const int64_t c = static_cast<int64_t>(std::floor(cloud.xyz[i][a] * inv_leaf)) + (1 << 20);
       key = (key << 21) | (static_cast<uint64_t>(c) & 0x1FFFFF);
     }
-    auto [it, inserted] = cell_ids.emplace(key, static_cast<uint32_t>(cell_ids.size()));
-    cell_of_point[i] = it->second;
+    size_t slot = (key * 0x9E3779B97F4A7C15ull) >> (64 - bits);  // Fibonacci hashing: top bits
+    while (keys[slot] != kEmpty && keys[slot] != key) slot = (slot + 1) & (capacity - 1);
+    if (keys[slot] == kEmpty) {
+      keys[slot] = key;
+      ids[slot] = cells++;
+    }
+    cell_of_point[i] = ids[slot];
   }
-  return cell_ids.size();
+  return cells;
 }
 
 }  // namespace

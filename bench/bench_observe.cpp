@@ -1,0 +1,188 @@
+// Observation throughput: per step, jittered K-camera rig -> pose the object -> rasterise K views -> fuse ->
+// voxel downsample -> PCL normals -> FPS to 2048 -> sparse voxels V_t. Prints two lines
+//   BENCH observe views=4 res=256 steps_per_s=<..> mode=sequential|concurrent workers=<..> render_ms=<..>
+//   fuse_ms=.. downsample_ms=.. normals_ms=.. fps_ms=.. voxel_ms=.. points=<dense cloud> voxels=.. triangles=..
+// (per-stage times are means per step; in concurrent mode each worker runs whole observations single-threaded,
+// so its stage times are single-thread times). The object is a built-in 3-part cabinet (hollow carcass, drawer, door:
+// one prismatic and one revolute joint) unless --object DIR names a PartNet-Mobility-layout folder.
+//   bench_observe [--views 4] [--res 256] [--steps 60] [--voxels 48] [--object DIR]
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "datagen/objects/kinematics.h"
+#include "datagen/objects/load_object.h"
+#include "datagen/observe/observation.h"
+#include "datagen/observe/voxelize.h"
+#include "datagen/render/camera_rig.h"
+#include "datagen/render/rasterizer.h"
+#include "datagen/render/triangle_soup.h"
+
+using namespace sfa::datagen;
+
+namespace {
+
+void add_box(Mesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& colour) {
+  const int base = static_cast<int>(m.vertices.size());
+  for (int c = 0; c < 8; ++c)
+    m.vertices.emplace_back(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& q : quads) {
+    m.faces.emplace_back(base + q[0], base + q[1], base + q[2]);
+    m.faces.emplace_back(base + q[0], base + q[2], base + q[3]);
+    m.face_colors.push_back(colour);
+    m.face_colors.push_back(colour);
+  }
+}
+
+// Cabinet open at +X: upper bay holds a drawer (slides along +X), lower bay a door hinged at its -Y edge.
+ArticulatedObject three_part_cabinet() {
+  ArticulatedObject obj;
+  obj.id = "bench_cabinet";
+  obj.links.resize(3);
+  const float t = 0.04f;
+  const Eigen::Vector3f wood(0.55f, 0.4f, 0.3f), front(0.8f, 0.75f, 0.6f), handle(0.2f, 0.2f, 0.2f);
+  Mesh& carcass = obj.links[0].visual;
+  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {0.6f, 0.8f, -1.0f + t}, wood);  // bottom
+  add_box(carcass, {-0.6f, -0.8f, 1.0f - t}, {0.6f, 0.8f, 1.0f}, wood);    // top
+  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {0.6f, -0.8f + t, 1.0f}, wood);  // sides
+  add_box(carcass, {-0.6f, 0.8f - t, -1.0f}, {0.6f, 0.8f, 1.0f}, wood);
+  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {-0.6f + t, 0.8f, 1.0f}, wood);  // back
+  add_box(carcass, {-0.6f, -0.8f, 0.0f}, {0.6f, 0.8f, t}, wood);           // shelf between the bays
+  Mesh& drawer = obj.links[1].visual;  // open box, front face at x = 0.6 when closed
+  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {0.6f, 0.74f, 0.08f + t}, front);
+  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {0.6f, -0.74f + t, 0.9f}, front);
+  add_box(drawer, {-0.5f, 0.74f - t, 0.08f}, {0.6f, 0.74f, 0.9f}, front);
+  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {-0.5f + t, 0.74f, 0.9f}, front);
+  add_box(drawer, {0.6f - t, -0.76f, 0.06f}, {0.6f, 0.76f, 0.94f}, front);
+  add_box(drawer, {0.6f, -0.2f, 0.45f}, {0.66f, 0.2f, 0.53f}, handle);
+  Mesh& door = obj.links[2].visual;  // in the hinge frame: hinge line at the door's -Y edge
+  add_box(door, {0.0f, 0.0f, -0.96f}, {t, 1.56f, -0.04f}, front);
+  add_box(door, {t, 1.3f, -0.6f}, {t + 0.06f, 1.38f, -0.4f}, handle);
+  for (auto& l : obj.links) l.name = "link";
+  Joint slide;
+  slide.type = JointType::Prismatic;
+  slide.parent_link = 0;
+  slide.child_link = 1;
+  slide.axis = Eigen::Vector3d::UnitX();
+  slide.upper = 0.8;
+  Joint hinge;
+  hinge.type = JointType::Revolute;
+  hinge.parent_link = 0;
+  hinge.child_link = 2;
+  hinge.origin.translation() = Eigen::Vector3d(0.6, -0.78, 0.0);
+  hinge.axis = -Eigen::Vector3d::UnitZ();
+  hinge.upper = 1.6;
+  obj.joints = {slide, hinge};
+  obj.links[1].parent_joint = 0;
+  obj.links[2].parent_joint = 1;
+  return obj;
+}
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+
+struct StepTimes {
+  double render_ms = 0, fuse_ms = 0, downsample_ms = 0, normals_ms = 0, fps_ms = 0, voxel_ms = 0;
+  size_t points = 0, voxels = 0, triangles = 0;
+  void add(const StepTimes& o) {
+    render_ms += o.render_ms, fuse_ms += o.fuse_ms, downsample_ms += o.downsample_ms, normals_ms += o.normals_ms;
+    fps_ms += o.fps_ms, voxel_ms += o.voxel_ms, points += o.points, voxels += o.voxels;
+    triangles = o.triangles;
+  }
+};
+
+// One datagen observation: a different joint state and camera jitter every step, as in datagen episodes.
+StepTimes observe_step(const ArticulatedObject& obj, const CameraRigConfig& rig, const ObservationConfig& config,
+                       const VoxelGridSpec& grid, int s) {
+  StepTimes out;
+  std::vector<double> q = rest_state(obj);
+  const std::vector<int> movable = obj.movable_joints();
+  for (size_t m = 0; m < movable.size(); ++m) {
+    const Joint& j = obj.joints[movable[m]];
+    q[movable[m]] = j.lower + (j.upper - j.lower) * (((s + 1) * (m + 3)) % 7) / 6.0;
+  }
+  const auto t0 = Clock::now();
+  const std::vector<Camera> cameras = make_camera_rig(rig, static_cast<uint64_t>(s));
+  const TriangleSoup soup = posed_soup(obj, q);
+  const std::vector<RenderedView> images = render_views(soup, cameras);
+  out.render_ms = ms_since(t0);
+  ObservationTimings timings;
+  const Observation obs = make_observation(images, cameras, config, static_cast<uint32_t>(s), &timings);
+  const auto t1 = Clock::now();
+  const SparseVoxels vox = voxelize(obs.dense, grid);
+  out.voxel_ms = ms_since(t1);
+  out.fuse_ms = timings.fuse_ms;
+  out.downsample_ms = timings.downsample_ms;
+  out.normals_ms = timings.normals_ms;
+  out.fps_ms = timings.fps_ms;
+  out.points = obs.dense.size();
+  out.voxels = vox.size();
+  out.triangles = soup.faces.size();
+  return out;
+}
+
+void print(const char* mode, int views, int res, int steps, double wall_ms, const StepTimes& sum, int workers,
+           const std::string& object) {
+  std::printf(
+      "BENCH observe views=%d res=%d steps_per_s=%.1f mode=%s workers=%d render_ms=%.2f fuse_ms=%.2f "
+      "downsample_ms=%.2f normals_ms=%.2f fps_ms=%.2f voxel_ms=%.2f points=%zu voxels=%zu triangles=%zu "
+      "object=%s\n",
+      views, res, 1000.0 * steps / wall_ms, mode, workers, sum.render_ms / steps, sum.fuse_ms / steps,
+      sum.downsample_ms / steps, sum.normals_ms / steps, sum.fps_ms / steps, sum.voxel_ms / steps,
+      sum.points / steps, sum.voxels / steps, sum.triangles, object.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  int views = 4, res = 256, steps = 60, voxels = 48;
+  std::string object_dir;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string a = argv[i];
+    if (a == "--views") views = std::atoi(argv[i + 1]);
+    else if (a == "--res") res = std::atoi(argv[i + 1]);
+    else if (a == "--steps") steps = std::atoi(argv[i + 1]);
+    else if (a == "--voxels") voxels = std::atoi(argv[i + 1]);
+    else if (a == "--object") object_dir = argv[i + 1];
+    else {
+      std::fprintf(stderr, "bench_observe: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
+  const ArticulatedObject obj = object_dir.empty() ? three_part_cabinet() : load_object(object_dir);
+  const std::string name = object_dir.empty() ? "cabinet3" : object_dir;
+  CameraRigConfig rig;
+  rig.num_cameras = views;
+  rig.width = rig.height = res;
+  ObservationConfig config;
+  VoxelGridSpec grid;
+  grid.resolution = voxels;
+  for (int s = 0; s < 3; ++s) observe_step(obj, rig, config, grid, 1000 + s);  // warm-up
+
+  // sequential: one observation at a time, the stages use the OpenMP threads inside (views, normals).
+  StepTimes sum;
+  auto t = Clock::now();
+  for (int s = 0; s < steps; ++s) sum.add(observe_step(obj, rig, config, grid, s));
+  print("sequential", views, res, steps, ms_since(t), sum, 1, name);
+
+  // concurrent: one observation per thread (how datagen runs episodes); nested regions run single-threaded.
+  const int workers = omp_get_max_threads();
+  std::vector<StepTimes> per_step(steps);
+  t = Clock::now();
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int s = 0; s < steps; ++s) per_step[s] = observe_step(obj, rig, config, grid, s);
+  const double wall = ms_since(t);
+  StepTimes concurrent;
+  for (const auto& st : per_step) concurrent.add(st);
+  print("concurrent", views, res, steps, wall, concurrent, workers, name);
+  return 0;
+} catch (const std::exception& e) {
+  std::fprintf(stderr, "bench_observe: error: %s\n", e.what());
+  return 1;
+}

@@ -18,6 +18,33 @@ Tensor reduce(const Tensor& per_element, Reduction r) {
   return r == Reduction::Mean ? mean(per_element) : sum(per_element);
 }
 
+template <class T>
+std::vector<T> mask_values(const Tensor& mask);
+
+// Sum or mean of `per_element` over the elements where `mask` (broadcast to its shape) is nonzero. Broadcasting
+// repeats every mask element numel(x)/numel(mask) times, so the count is Σ mask · that factor.
+Tensor masked_reduce(const char* op, const Tensor& per_element, const Tensor& mask, Reduction r) {
+  if (!mask.defined()) return reduce(per_element, r);
+  bool fits = mask.dim() <= per_element.dim();
+  for (int i = 1; fits && i <= mask.dim(); ++i) {
+    const int64_t m = mask.shape()[mask.dim() - i], x = per_element.shape()[per_element.dim() - i];
+    fits = m == x || m == 1;
+  }
+  if (!fits)
+    throw std::invalid_argument(std::string(op) + ": mask " + shape_str(mask.shape()) + " does not broadcast to " +
+                                shape_str(per_element.shape()));
+  return dispatch_float(per_element.dtype(), op, [&](auto tag) {
+    using T = decltype(tag);
+    const std::vector<T> m = mask_values<T>(mask);
+    double count = 0;
+    for (T v : m) count += v;
+    count *= (double)per_element.numel() / (double)std::max<int64_t>(mask.numel(), 1);
+    const Tensor total = sum(per_element * Tensor::from_vector(m, mask.shape()));
+    if (r == Reduction::Sum) return total;
+    return total * (1.0 / std::max(count, 1.0));  // nothing counted: total is 0 with zero gradient
+  });
+}
+
 void check_same_shape(const char* op, const char* an, const Tensor& a, const char* bn, const Tensor& b) {
   if (a.shape() != b.shape())
     throw std::invalid_argument(std::string(op) + ": " + an + " " + shape_str(a.shape()) + " and " + bn + " " +
@@ -121,7 +148,8 @@ RowLayout layout_around(const Shape& s, int dim) {
 
 }  // namespace
 
-Tensor bce_with_logits(const Tensor& logits, const Tensor& target, Reduction reduction, const Tensor& pos_weight) {
+Tensor bce_with_logits(const Tensor& logits, const Tensor& target, Reduction reduction, const Tensor& pos_weight,
+                       const Tensor& mask) {
   check_defined("bce_with_logits", logits);
   check_defined("bce_with_logits", target);
   check_same_shape("bce_with_logits", "logits", logits, "target", target);
@@ -131,15 +159,15 @@ Tensor bce_with_logits(const Tensor& logits, const Tensor& target, Reduction red
     check_same_dtype("bce_with_logits", logits, pos_weight);
     pw = pos_weight.shape() == logits.shape() ? pos_weight : expand(pos_weight, logits.shape());
   }
-  return reduce(bce_elementwise(logits, target, pw), reduction);
+  return masked_reduce("bce_with_logits", bce_elementwise(logits, target, pw), mask, reduction);
 }
 
-Tensor mse_loss(const Tensor& input, const Tensor& target, Reduction reduction) {
+Tensor mse_loss(const Tensor& input, const Tensor& target, Reduction reduction, const Tensor& mask) {
   check_defined("mse_loss", input);
   check_defined("mse_loss", target);
   check_same_shape("mse_loss", "input", input, "target", target);
   const Tensor d = input - target;
-  return reduce(d * d, reduction);
+  return masked_reduce("mse_loss", d * d, mask, reduction);
 }
 
 Tensor cosine_similarity(const Tensor& a, const Tensor& b, int dim_in, double eps) {
@@ -204,20 +232,7 @@ Tensor cosine_similarity(const Tensor& a, const Tensor& b, int dim_in, double ep
 
 Tensor cosine_loss(const Tensor& a, const Tensor& b, int dim, const Tensor& mask, Reduction reduction, double eps) {
   const Tensor per_row = 1.0 - cosine_similarity(a, b, dim, eps);
-  if (!mask.defined()) return reduce(per_row, reduction);
-  if (mask.shape() != per_row.shape())
-    throw std::invalid_argument("cosine_loss: mask " + shape_str(mask.shape()) + " must have the shape " +
-                                shape_str(per_row.shape()) + " of the rows (input " + shape_str(a.shape()) +
-                                " without dim " + std::to_string(dim) + ")");
-  return dispatch_float(a.dtype(), "cosine_loss", [&](auto tag) {
-    using T = decltype(tag);
-    const std::vector<T> m = mask_values<T>(mask);
-    double count = 0;
-    for (T v : m) count += v;
-    const Tensor total = sum(per_row * Tensor::from_vector(m, mask.shape()));
-    if (reduction == Reduction::Sum) return total;
-    return total * (1.0 / std::max(count, 1.0));  // no counted row: total is 0 with zero gradient
-  });
+  return masked_reduce("cosine_loss", per_row, mask, reduction);
 }
 
 Tensor cross_entropy(const Tensor& logits, const Tensor& target, const CrossEntropyOptions& opt) {

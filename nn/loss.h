@@ -11,23 +11,28 @@ namespace sfa::nn {
 
 enum class Reduction { Mean, Sum };
 
+// Masks (optional, any dtype, nonzero = counts) broadcast to the per-element loss, e.g. a voxel mask
+// [N, 1, D, H, W] for a loss over [N, 3, D, H, W]: Sum adds the counted elements, Mean divides by their number
+// (PyTorch: loss(x[m], y[m]) with m the expanded mask). With nothing counted the loss is 0 with zero gradient
+// (PyTorch's mean over an empty selection would be NaN), so a batch without supervised elements is harmless.
+
 // BCE with logits, PyTorch's stable form: (1 − y)·x + lw·(log1p(exp(−|x|)) + max(−x, 0)), lw = 1 + (pw − 1)·y.
 // `target` has the shape of `logits` (values in [0, 1]); `pos_weight` (optional) broadcasts to it, e.g. [C] for
-// logits [N, C]. Gradients flow to logits, target and pos_weight. Mean = over all elements.
+// logits [N, C]. Gradients flow to logits, target and pos_weight. Mean = over all (counted) elements.
 Tensor bce_with_logits(const Tensor& logits, const Tensor& target, Reduction reduction = Reduction::Mean,
-                       const Tensor& pos_weight = Tensor());
+                       const Tensor& pos_weight = Tensor(), const Tensor& mask = Tensor());
 
-// Mean squared error (x − y)², same shapes. Mean = over all elements.
-Tensor mse_loss(const Tensor& input, const Tensor& target, Reduction reduction = Reduction::Mean);
+// Mean squared error (x − y)², same shapes. Mean = over all (counted) elements.
+Tensor mse_loss(const Tensor& input, const Tensor& target, Reduction reduction = Reduction::Mean,
+                const Tensor& mask = Tensor());
 
 // PyTorch's F.cosine_similarity: Σ a·b / (max(‖a‖, eps) · max(‖b‖, eps)) along `dim` (removed from the shape);
 // a and b have the same shape. Where a norm is below eps its clamp is constant, so the gradient stays finite
 // (zero vectors give cos = 0 and no NaN).
 Tensor cosine_similarity(const Tensor& a, const Tensor& b, int dim = 1, double eps = 1e-8);
 
-// Cosine loss 1 − cos(a, b) along `dim`. `mask` (optional, any dtype, the shape of the result, i.e. a's shape
-// without `dim`) selects the rows that count (nonzero = counts). Mean = over the counted rows; with no counted
-// row the loss is 0 with zero gradient (PyTorch's mean over an empty selection would be NaN).
+// Cosine loss 1 − cos(a, b) along `dim`. `mask` broadcasts to the rows (a's shape without `dim`, e.g. [N, D, H, W]
+// for axes [N, 3, D, H, W] along dim 1) and selects the rows that count. Mean = over the counted rows.
 Tensor cosine_loss(const Tensor& a, const Tensor& b, int dim = 1, const Tensor& mask = Tensor(),
                    Reduction reduction = Reduction::Mean, double eps = 1e-8);
 

@@ -69,6 +69,27 @@ TEST(Losses, Mse) {
   check_op(fx(), "mse_sum", [](const X& x) { return mse_loss(x[0], x[1], Reduction::Sum); });
 }
 
+TEST(Losses, MaskedBceAndMse) {
+  check_op(fx(), "bce_mask_mean", [](const X& x) { return bce_with_logits(x[0], x[1], Reduction::Mean, Tensor(), x[2]); },
+           {2});
+  check_op(fx(), "bce_mask_posweight_sum", [](const X& x) {
+    return bce_with_logits(x[0], x[1], Reduction::Sum, constant("bce_mask_posweight_sum.pos_weight", x[0]), x[2]);
+  }, {2});
+  check_op(fx(), "mse_mask_mean", [](const X& x) { return mse_loss(x[0], x[1], Reduction::Mean, x[2]); }, {2});
+  check_op(fx(), "mse_mask_sum", [](const X& x) { return mse_loss(x[0], x[1], Reduction::Sum, x[2]); }, {2});
+  // a mask must broadcast to the loss without changing its shape
+  EXPECT_THROW(mse_loss(Tensor::zeros({2, 3}), Tensor::zeros({2, 3}), Reduction::Mean, Tensor::ones({2})),
+               std::invalid_argument);
+  EXPECT_THROW(mse_loss(Tensor::zeros({3}), Tensor::zeros({3}), Reduction::Mean, Tensor::ones({2, 3})),
+               std::invalid_argument);
+  // nothing counted: 0, zero gradient
+  Tensor a = Tensor::ones({2, 3}).set_requires_grad(true);
+  Tensor l = mse_loss(a, Tensor::zeros({2, 3}), Reduction::Mean, Tensor::zeros({2, 1}));
+  EXPECT_EQ(l.item(), 0.0);
+  l.backward();
+  for (float v : a.grad().to_vector<float>()) EXPECT_EQ(v, 0.f);
+}
+
 TEST(Losses, Cosine) {
   check_op(fx(), "cos_mean", [](const X& x) { return cosine_loss(x[0], x[1], 1); });
   check_op(fx(), "cos_dim1_sum", [](const X& x) { return cosine_loss(x[0], x[1], 1, Tensor(), Reduction::Sum); });

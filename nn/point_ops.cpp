@@ -6,6 +6,7 @@
 #include <string>
 
 #include "nn/kernels/point_attention.h"
+#include "nn/kernels/point_bn_relu.h"
 #include "nn/kernels/point_interp.h"
 #include "nn/kernels/point_knn.h"
 #include "tensor/autograd.h"
@@ -294,6 +295,61 @@ Tensor neighbour_max(const Tensor& x) {
     });
     return {gx};
   });
+}
+
+// --- normalisation ------------------------------------------------------------------------------------------
+
+Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
+  const char* op = "batch_norm_relu";
+  check_features(op, "x", x, 2);
+  const int64_t N = x.size(0), C = x.size(1);
+  if (C != bn.num_features)
+    fail(op, "x " + x.str() + " has " + std::to_string(C) + " channels, the BatchNorm1d " +
+                 std::to_string(bn.num_features));
+  check_same_dtype(op, x, bn.weight);
+  const bool training = bn.is_training();
+  if (training && N < 2) fail(op, "training BatchNorm needs more than one row per channel, got " + x.str());
+  Tensor mean = Tensor::empty({C}, x.dtype()), invstd = Tensor::empty({C}, x.dtype());
+  Tensor out = Tensor::empty({N, C}, x.dtype());
+  dispatch_float(x.dtype(), op, [&](auto tag) {
+    using T = decltype(tag);
+    T* m = mean.data<T>();
+    T* is = invstd.data<T>();
+    Tensor running_mean = bn.running_mean, running_var = bn.running_var;  // handles: updated in place
+    T* rm = running_mean.data<T>();
+    T* rv = running_var.data<T>();
+    if (training) {
+      std::vector<T> var(C);
+      kernels::row_batch_stats<T>(x.data<T>(), N, C, m, var.data());
+      const double mom = bn.momentum, unbias = double(N) / double(N - 1);
+      for (int64_t c = 0; c < C; ++c) {
+        is[c] = T(1.0 / std::sqrt(double(var[c]) + bn.eps));
+        rm[c] = T((1 - mom) * rm[c] + mom * m[c]);
+        rv[c] = T((1 - mom) * rv[c] + mom * var[c] * unbias);
+      }
+    } else {
+      for (int64_t c = 0; c < C; ++c) {
+        m[c] = rm[c];
+        is[c] = T(1.0 / std::sqrt(double(rv[c]) + bn.eps));
+      }
+    }
+    kernels::row_bn_apply<T>(x.data<T>(), N, C, m, is, bn.weight.data<T>(), bn.bias.data<T>(), relu, out.data<T>());
+  });
+  if (!needs_graph({&x, &bn.weight, &bn.bias})) return out;
+  const Tensor xd = x.detach(), yd = out.detach(), gamma = bn.weight.detach();
+  const bool need_x = x.requires_grad();
+  return record_op(op, out, {x, bn.weight, bn.bias},
+                   [xd, yd, gamma, mean, invstd, N, C, relu, training, need_x](const Tensor& g) -> std::vector<Tensor> {
+                     Tensor gx = need_x ? Tensor::empty({N, C}, g.dtype()) : Tensor();
+                     Tensor gw = Tensor::empty({C}, g.dtype()), gb = Tensor::empty({C}, g.dtype());
+                     dispatch_float(g.dtype(), "batch_norm_relu backward", [&](auto tag) {
+                       using T = decltype(tag);
+                       kernels::row_bn_backward<T>(xd.data<T>(), yd.data<T>(), g.data<T>(), N, C, mean.data<T>(),
+                                                   invstd.data<T>(), gamma.data<T>(), relu, training,
+                                                   need_x ? gx.data<T>() : nullptr, gw.data<T>(), gb.data<T>());
+                     });
+                     return {gx, gw, gb};
+                   });
 }
 
 // --- interpolation --------------------------------------------------------------------------------------------

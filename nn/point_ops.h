@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nn/kernels/point_group.h"
+#include "nn/norm.h"
 #include "tensor/tensor.h"
 
 namespace sfa::nn {
@@ -62,6 +63,12 @@ Tensor grouped_subtract(const Tensor& key, const Tensor& query, const Tensor& po
 Tensor attention_aggregate(const Tensor& value, const Tensor& pos, const Tensor& logits, const Neighbourhood& nb);
 // Max over the neighbour axis: [n, k, C] -> [n, C]; the gradient goes to the first maximal neighbour.
 Tensor neighbour_max(const Tensor& x);
+
+// bn(x) followed by ReLU (when relu) over the rows of x [N, C], as ONE op with BatchNorm1d's parameters and
+// semantics (PyTorch's): in training mode the batch statistics normalise and bn's running statistics are updated
+// in place (momentum, unbiased variance); in eval mode the running statistics normalise. Differentiable w.r.t.
+// x, bn.weight and bn.bias. Throws on training with a single row (as PyTorch).
+Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu = true);
 
 // Inverse-distance interpolation of coarse features onto fine points with the k = 3 nearest coarse points of the
 // same cloud (k' = neighbour_count(3, coarse_offsets)); weights (1/(d + 1e-8)) normalised, as pointops.

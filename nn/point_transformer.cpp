@@ -10,7 +10,8 @@ namespace sfa::nn {
 namespace {
 
 // Linear/BN over the channel axis of [n, k, C]: the reference's BatchNorm1d on [n, C, k] has the statistics of
-// the n * k rows, so the grouped tensors are processed as [n * k, C] row blocks.
+// the n * k rows, so the grouped tensors are processed as [n * k, C] row blocks. Every BN (-> ReLU) pair runs as
+// the one fused op batch_norm_relu (nn/point_ops.h) with the BatchNorm1d module's parameters and buffers.
 Tensor rows(const Tensor& t) { return reshape(t, {-1, t.size(-1)}); }
 
 }  // namespace
@@ -55,12 +56,12 @@ Tensor PointTransformerLayer::forward(const Tensor& p, const Tensor& x, const Ne
   const Tensor q = linear_q->forward(x), key = linear_k->forward(x), value = linear_v->forward(x);
   // delta = theta(p_j - p_i), [n, k, C]
   Tensor delta = rows(relative_xyz(p, p, nb));
-  delta = linear_p3->forward(relu(linear_p1->forward(linear_p0->forward(delta))));
+  delta = linear_p3->forward(batch_norm_relu(linear_p0->forward(delta), *linear_p1));
   delta = reshape(delta, {n, k, planes});
   // attention logits gamma(k_j - q_i + delta), [n, k, C / s]
   Tensor w = rows(grouped_subtract(key, q, delta, nb));
-  w = linear_w2->forward(relu(linear_w0->forward(w)));
-  w = linear_w5->forward(relu(linear_w3->forward(w)));
+  w = linear_w2->forward(batch_norm_relu(w, *linear_w0));
+  w = linear_w5->forward(batch_norm_relu(w, *linear_w3));
   w = reshape(w, {n, k, planes / share_planes});
   return attention_aggregate(value, delta, w, nb);
 }
@@ -82,9 +83,9 @@ Tensor PointTransformerBlock::forward(const Tensor& p, const Tensor& x, const Of
 }
 
 Tensor PointTransformerBlock::forward(const Tensor& p, const Tensor& x, const Neighbourhood& nb) const {
-  Tensor h = relu(bn1->forward(linear1->forward(x)));
-  h = relu(bn2->forward(transformer2->forward(p, h, nb)));
-  h = bn3->forward(linear3->forward(h));
+  Tensor h = batch_norm_relu(linear1->forward(x), *bn1);
+  h = batch_norm_relu(transformer2->forward(p, h, nb), *bn2);
+  h = batch_norm_relu(linear3->forward(h), *bn3, false);
   return relu(h + x);
 }
 
@@ -100,14 +101,14 @@ TransitionDown::TransitionDown(int64_t in_planes, int64_t out_planes, int64_t st
 }
 
 PointLevel TransitionDown::forward(const PointLevel& in) const {
-  if (stride == 1) return {in.p, relu(bn->forward(linear->forward(in.x))), in.o};
+  if (stride == 1) return {in.p, batch_norm_relu(linear->forward(in.x), *bn), in.o};
   PointLevel out;
   out.o = downsample_offsets(in.o, stride);
   out.p = index_select(in.p.detach(), 0, farthest_point_sample(in.p, in.o, out.o));
   const Neighbourhood nb = knn(in.p, in.o, out.p, out.o, neighbour_count(nsample, in.o));
   const int64_t m = nb.rows(), k = nb.k();
   Tensor g = concat({relative_xyz(in.p, out.p, nb), group(in.x, nb)}, 2);  // [m, k, 3 + C]
-  g = relu(bn->forward(linear->forward(rows(g))));
+  g = batch_norm_relu(linear->forward(rows(g)), *bn);
   out.x = neighbour_max(reshape(g, {m, k, g.size(1)}));
   return out;
 }
@@ -140,13 +141,13 @@ Tensor TransitionUp::forward_head(const PointLevel& level) const {
     start = end;
   }
   const Tensor x = parts.size() == 1 ? parts[0] : concat(parts, 0);
-  return relu(linear1_1->forward(linear1_0->forward(x)));
+  return batch_norm_relu(linear1_0->forward(x), *linear1_1);
 }
 
 Tensor TransitionUp::forward(const PointLevel& fine, const PointLevel& coarse) const {
   if (head) throw std::logic_error("TransitionUp: the head takes one level (forward_head)");
-  const Tensor skip = relu(linear1_1->forward(linear1_0->forward(fine.x)));
-  const Tensor up = relu(linear2_1->forward(linear2_0->forward(coarse.x)));
+  const Tensor skip = batch_norm_relu(linear1_0->forward(fine.x), *linear1_1);
+  const Tensor up = batch_norm_relu(linear2_0->forward(coarse.x), *linear2_1);
   return skip + interpolate(coarse.p, coarse.o, fine.p, fine.o, up);
 }
 
@@ -236,7 +237,7 @@ Tensor PointTransformerSeg::forward(const Tensor& p, const Tensor& x, const Offs
     fine.x = dec[d].block->forward(fine.p, fine.x, level_neighbours(i));
     levels[i] = fine;
   }
-  return cls3->forward(relu(cls1->forward(cls0->forward(levels[0].x))));
+  return cls3->forward(batch_norm_relu(cls0->forward(levels[0].x), *cls1));
 }
 
 Tensor PointTransformerSeg::forward(const std::vector<Tensor>& ps, const std::vector<Tensor>& xs) const {

@@ -8,6 +8,7 @@
 #include "tensor/ops.h"
 #include "tests/common/fixtures.h"
 #include "tests/common/op_check.h"
+#include "tests/nn_point/module_dtype.h"
 
 using namespace sfa;
 using namespace sfa::nn;
@@ -139,4 +140,45 @@ TEST(PointOps, FewerPointsThanKAndOffsets) {
   bad.data<double>()[7] = std::nan("");
   EXPECT_THROW(knn(bad, {10}, bad, {10}, 2), std::invalid_argument);
   EXPECT_THROW(group(random_tensor({9, 4}, 13), knn(p, {10}, p, {10}, 2)), std::invalid_argument);
+}
+
+// The fused BatchNorm -> ReLU against helper-4's BatchNorm1d followed by relu (itself checked against PyTorch):
+// same outputs, gradients and running statistics, in train and eval mode; and finite differences in float64.
+TEST(PointOps, FusedBatchNormReluMatchesBatchNorm1dThenRelu) {
+  for (bool relu_on : {true, false})
+    for (bool training : {true, false}) {
+      SCOPED_TRACE(std::string(relu_on ? "relu" : "no relu") + (training ? " train" : " eval"));
+      BatchNorm1d fused(5), plain(5);
+      for (BatchNorm1d* bn : {&fused, &plain}) {
+        sfa::testing::module_to_double(*bn);
+        std::mt19937 rng(21);
+        std::uniform_real_distribution<double> u(0.5, 1.5);
+        for (Tensor t : {bn->weight, bn->bias, bn->running_mean, bn->running_var})
+          for (int64_t c = 0; c < 5; ++c) t.data<double>()[c] = u(rng);
+        bn->train(training);
+      }
+      const Tensor x0 = mul(random_tensor({700, 5}, 22), 3.0) + 1.0;  // > one 512-row block
+      const Tensor R = random_tensor({700, 5}, 23);
+      Tensor xa = x0.clone().detach().set_requires_grad(true), xb = x0.clone().detach().set_requires_grad(true);
+      const Tensor ya = batch_norm_relu(xa, fused, relu_on);
+      const Tensor pb = plain.forward(xb);
+      const Tensor yb = relu_on ? relu(pb) : pb;
+      EXPECT_LE(max_rel_error(ya, yb), 1e-12);
+      sum(mul(ya, R)).backward();
+      sum(mul(yb, R)).backward();
+      EXPECT_LE(max_rel_error(xa.grad(), xb.grad()), 1e-12);
+      EXPECT_LE(max_rel_error(fused.weight.grad(), plain.weight.grad()), 1e-12);
+      EXPECT_LE(max_rel_error(fused.bias.grad(), plain.bias.grad()), 1e-12);
+      EXPECT_LE(max_rel_error(fused.running_mean, plain.running_mean), 1e-15);
+      EXPECT_LE(max_rel_error(fused.running_var, plain.running_var), 1e-15);
+      BatchNorm1d probe(5);
+      sfa::testing::module_to_double(probe);
+      probe.train(training);
+      sfa::testing::check_finite_differences(
+          [&](const std::vector<Tensor>& x) { return batch_norm_relu(x[0], probe, relu_on); },
+          {random_tensor({9, 5}, 24)}, {}, {}, Tensor(), "batch_norm_relu");
+    }
+  BatchNorm1d bn(3);
+  EXPECT_THROW(batch_norm_relu(Tensor::zeros({1, 3}), bn), std::invalid_argument);  // one row in training
+  EXPECT_THROW(batch_norm_relu(Tensor::zeros({4, 2}), bn), std::invalid_argument);  // wrong channel count
 }

@@ -13,6 +13,7 @@
 #include "tensor/ops.h"
 #include "tests/common/fixtures.h"
 #include "tests/common/op_check.h"
+#include "tests/nn_point/module_dtype.h"
 
 using namespace sfa;
 using namespace sfa::nn;
@@ -28,21 +29,6 @@ struct Precision {
   double tol;
 };
 const Precision kDouble{DType::F64, 1e-8}, kFloat{DType::F32, 2e-4};
-
-// Test-only: turn every parameter and buffer of `m` into float64 in place. Modules keep their tensors as members
-// and registered handles to the same TensorImpl, so swapping the impl's storage converts both.
-void to_double(const Module& m) {
-  auto all = m.named_parameters();
-  for (auto& nb : m.named_buffers()) all.push_back(nb);
-  for (auto& [name, t] : all) {
-    if (t.dtype() != DType::F32) continue;
-    const Tensor d = t.detach().to(DType::F64);
-    TensorImpl* impl = t.impl();
-    impl->storage = d.impl()->storage;
-    impl->offset = d.impl()->offset;
-    impl->dtype = DType::F64;
-  }
-}
 
 bool is_counter(const std::string& name) { return name.find("num_batches_tracked") != std::string::npos; }
 
@@ -102,7 +88,7 @@ TEST(PointTransformer, LayerMatchesReference) {
     SCOPED_TRACE(dtype_name(pr.dtype));
     Rng rng(1);
     PointTransformerLayer layer(16, 8, 8, rng);
-    if (pr.dtype == DType::F64) to_double(layer);
+    if (pr.dtype == DType::F64) sfa::testing::module_to_double(layer);
     load_reference(layer, fx);
     const Tensor p = to_tensor(fx.get("input.p"), pr.dtype);
     Tensor x = to_tensor(fx.get("input.x"), pr.dtype).set_requires_grad(true);
@@ -121,7 +107,7 @@ TEST(PointTransformer, BlockMatchesReferenceInTrainAndEval) {
     SCOPED_TRACE(dtype_name(pr.dtype));
     Rng rng(2);
     PointTransformerBlock block(16, 8, 8, rng);
-    if (pr.dtype == DType::F64) to_double(block);
+    if (pr.dtype == DType::F64) sfa::testing::module_to_double(block);
     load_reference(block, fx);
     const Tensor p = to_tensor(fx.get("input.p"), pr.dtype);
     Tensor x = to_tensor(fx.get("input.x"), pr.dtype).set_requires_grad(true);
@@ -149,8 +135,8 @@ TEST(PointTransformer, TransitionDownUpPairMatchesReference) {
     TransitionDown down(8, 16, 4, 8, rng);
     TransitionUp up(16, 8, rng);
     if (pr.dtype == DType::F64) {
-      to_double(down);
-      to_double(up);
+      sfa::testing::module_to_double(down);
+      sfa::testing::module_to_double(up);
     }
     load_reference(down, fx, "down.");
     load_reference(up, fx, "up.");
@@ -189,7 +175,7 @@ TEST(PointTransformer, SegmentationNetworkMatchesReferenceWithFewerPointsThanK) 
     SCOPED_TRACE(dtype_name(pr.dtype));
     Rng rng(4);
     PointTransformerSeg net(small_seg_config(), rng);
-    if (pr.dtype == DType::F64) to_double(net);
+    if (pr.dtype == DType::F64) sfa::testing::module_to_double(net);
     load_reference(net, fx);
     const Tensor p = to_tensor(fx.get("input.p"), pr.dtype);
     Tensor x = to_tensor(fx.get("input.x"), pr.dtype).set_requires_grad(true);

@@ -150,7 +150,14 @@ void write_tensor(hid_t group, const std::string& name, const Tensor& t, const s
   std::vector<hsize_t> dims(t.shape().begin(), t.shape().end());
   H5Id space = checked(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
                        H5Sclose, path, "dataspace for " + name);
-  H5Id ds = checked(H5Dcreate2(group, name.c_str(), file_type(t.dtype()), space.get(), H5P_DEFAULT, H5P_DEFAULT,
+  // One chunk per tensor with a Fletcher-32 checksum, so corrupted data is an error on reading, not silent
+  // garbage (scalars and empty tensors cannot be chunked and are stored contiguously).
+  H5Id dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, "dataset properties");
+  if (!dims.empty() && t.numel() > 0) {
+    if (H5Pset_chunk(dcpl.get(), (int)dims.size(), dims.data()) < 0 || H5Pset_fletcher32(dcpl.get()) < 0)
+      fail(path, "cannot set up the checksum of " + name);
+  }
+  H5Id ds = checked(H5Dcreate2(group, name.c_str(), file_type(t.dtype()), space.get(), H5P_DEFAULT, dcpl.get(),
                                H5P_DEFAULT),
                     H5Dclose, path, "cannot create dataset " + name);
   if (t.numel() > 0 && H5Dwrite(ds.get(), memory_type(t.dtype()), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)

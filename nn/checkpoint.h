@@ -5,7 +5,8 @@
 //                          config (string: the model config, e.g. YAML, stored verbatim), train_step (int64, -1 = none)
 //   /model/<name>          one dataset per parameter and buffer, named by its flat hierarchical name
 //                          ("enc.1.attn.q.weight": '.' is an ordinary character in HDF5 link names, no subgroups);
-//                          float32 / float64 / int64 little-endian, the tensor's shape (a 0-d tensor is a scalar).
+//                          float32 / float64 / int64 little-endian, the tensor's shape (a 0-d tensor is a scalar);
+//                          non-empty arrays are one chunk with a Fletcher-32 checksum (corruption = read error).
 //   /optimizer             only when saved with an optimizer; attributes kind ("sgd" | "adam" | "adamw") and lr
 //                          (float64); datasets "<param name>.step" (int64 [1]), "<param name>.exp_avg", ...
 //                          (Optimizer::state()).

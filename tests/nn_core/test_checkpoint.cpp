@@ -5,6 +5,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -196,6 +197,25 @@ TEST_F(Checkpoint, TruncatedAndForeignFilesAreClearErrors) {
   EXPECT_NE(msg.find(text), std::string::npos) << msg;
   EXPECT_NE(msg.find("not an HDF5 file"), std::string::npos) << msg;
   EXPECT_NE(error_of([&] { load_checkpoint(file("absent.h5"), b); }).find("cannot read the file"), std::string::npos);
+}
+
+TEST_F(Checkpoint, CorruptedDataFailsItsChecksum) {
+  Model a(8, false, 1);
+  float* w = a.enc->layers[1]->weight.data<float>();
+  for (int i = 0; i < 64; ++i) w[i] = 1234.5f;  // a pattern to find in the file
+  const std::string path = file("flip.h5");
+  save_checkpoint(path, a, CheckpointMeta{});
+  std::vector<char> buf(fs::file_size(path));
+  std::ifstream(path, std::ios::binary).read(buf.data(), (std::streamsize)buf.size());
+  const float pattern[4] = {1234.5f, 1234.5f, 1234.5f, 1234.5f};
+  auto it = std::search(buf.begin(), buf.end(), (const char*)pattern, (const char*)pattern + sizeof(pattern));
+  ASSERT_NE(it, buf.end());
+  it[2] ^= 0x10;  // one flipped bit inside enc.1.weight
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(buf.data(), (std::streamsize)buf.size());
+  Model b(8, false, 2);
+  const std::string msg = error_of([&] { load_checkpoint(path, b); });
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
+  EXPECT_NE(msg.find("cannot read model/enc.1.weight"), std::string::npos) << msg;
 }
 
 TEST_F(Checkpoint, WrongVersionAndForeignHdf5) {

@@ -32,9 +32,6 @@ btQuaternion bt_rotation(const Eigen::Matrix3d& r) {
   const Eigen::Quaterniond q(r);
   return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
 }
-btTransform bt_transform(const Eigen::Isometry3d& t) {
-  return btTransform(bt_rotation(t.linear()), bt(t.translation()));
-}
 
 // Mass properties of one link: a solid box over the link-frame bounding box of its geometry.
 struct LinkInertia {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <stdexcept>
 
 #include "tensor/autograd.h"
@@ -16,9 +17,12 @@ NamedTensors number_parameters(const std::vector<Tensor>& params) {
 
 Optimizer::Optimizer(NamedTensors params, double lr, const std::vector<std::string>& buffers)
     : params_(std::move(params)), buffer_names_(buffers), lr_(lr) {
+  std::set<std::string> seen;
   for (auto& [name, p] : params_) {
     if (!p.defined() || !p.is_floating())
       throw std::invalid_argument("optimizer: parameter '" + name + "' must be a defined float tensor");
+    if (!seen.insert(name).second)  // names key the saved state
+      throw std::invalid_argument("optimizer: parameter name '" + name + "' appears twice");
     Slot s;
     s.param = p;
     s.step = Tensor::zeros({1}, DType::I64);

@@ -131,6 +131,7 @@ TEST(Optimizers, LoadStateListsEveryMismatch) {
     EXPECT_NE(msg.find("unexpected 'extra.exp_avg'"), std::string::npos) << msg;
   }
   EXPECT_THROW(SGD(ps, SGDOptions{0.1, 0.0, 0.0, 0.0, true}), std::invalid_argument);  // nesterov w/o momentum
+  EXPECT_THROW(SGD(NamedTensors{ps[0], ps[0]}, SGDOptions{}), std::invalid_argument);   // duplicate name
 }
 
 TEST(Schedules, StepLRMatchesPyTorch) {

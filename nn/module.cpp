@@ -45,6 +45,11 @@ void Module::zero_grad() {
   }
 }
 
+void Module::check_child_name(const std::string& name) const {
+  for (auto& [n, c] : children_)
+    if (n == name) throw std::invalid_argument("register_module: child '" + name + "' registered twice");
+}
+
 Tensor Module::register_parameter(const std::string& name, Tensor t) {
   if (!t.defined() || !t.is_floating())
     throw std::invalid_argument("register_parameter: '" + name + "' must be a defined float tensor");

@@ -31,11 +31,13 @@ class Module {
   Tensor register_buffer(const std::string& name, Tensor t);
   template <class M>
   std::shared_ptr<M> register_module(const std::string& name, std::shared_ptr<M> m) {
+    check_child_name(name);
     children_.emplace_back(name, m);
     return m;
   }
 
  private:
+  void check_child_name(const std::string& name) const;  // throws on a repeated child name
   void collect(const std::string& prefix, bool buffers, std::vector<std::pair<std::string, Tensor>>& out) const;
   std::vector<std::pair<std::string, Tensor>> params_, buffers_;
   std::vector<std::pair<std::string, std::shared_ptr<Module>>> children_;

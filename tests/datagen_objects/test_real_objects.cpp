@@ -70,7 +70,9 @@ TEST_P(RealObjects, LoadsWithJointTypesAndFitsTheCube) {
     reached[j.child_link] = 1;
   }
   for (size_t l = 0; l < obj.links.size(); ++l)
-    if ((int)l != obj.root_link) EXPECT_EQ(obj.joints[obj.links[l].parent_joint].child_link, (int)l);
+    if ((int)l != obj.root_link) {
+      EXPECT_EQ(obj.joints[obj.links[l].parent_joint].child_link, (int)l);
+    }
 
   // Rest state fits [-1,1]^3, centred, with the longest side spanning the cube.
   const Eigen::AlignedBox3d box = object_bounds(obj, rest_state(obj));

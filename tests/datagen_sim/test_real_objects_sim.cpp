@@ -73,7 +73,9 @@ TEST_P(RealObjectPhysics, EveryMovableJointFollowsAPush) {
       const double tol = 0.02 * std::max(1.0, obj.joints[k].upper - obj.joints[k].lower);
       EXPECT_GE(q[k], obj.joints[k].lower - tol) << obj.joints[k].name;
       EXPECT_LE(q[k], obj.joints[k].upper + tol) << obj.joints[k].name;
-      if (k != j) EXPECT_LT(std::abs(r.dq[k]), 1e-3) << "pushing " << joint.name << " moved " << obj.joints[k].name;
+      if (k != j) {
+        EXPECT_LT(std::abs(r.dq[k]), 1e-3) << "pushing " << joint.name << " moved " << obj.joints[k].name;
+      }
     }
     ++pushed;
   }

@@ -1,0 +1,350 @@
+#include "models/model_config.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+
+namespace sfa::models {
+
+const char* net_kind_name(NetKind kind) {
+  switch (kind) {
+    case NetKind::Hold: return "hold";
+    case NetKind::Push: return "push";
+    case NetKind::Aggregation: return "aggregation";
+    case NetKind::Joint: return "joint";
+  }
+  return "?";
+}
+
+const char* norm_name(Norm norm) {
+  switch (norm) {
+    case Norm::Batch: return "batch";
+    case Norm::Group: return "group";
+    case Norm::None: return "none";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr NetKind kAllKinds[] = {NetKind::Hold, NetKind::Push, NetKind::Aggregation, NetKind::Joint};
+
+[[noreturn]] void fail_at(const std::string& source, const std::string& key, const YAML::Node& at,
+                          const std::string& what) {
+  std::string line;
+  if (at && at.Mark().line >= 0) line = " (line " + std::to_string(at.Mark().line + 1) + ")";
+  throw std::runtime_error(source + ": key '" + key + "'" + line + ": " + what);
+}
+
+// One YAML mapping: typed getters record which keys were read; `finish` rejects every other key.
+class Section {
+ public:
+  Section(const YAML::Node& node, std::string prefix, std::string source)
+      : node_(node), prefix_(std::move(prefix)), source_(std::move(source)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap())
+      fail_at(source_, prefix_.empty() ? "<root>" : prefix_, node_, "must be a mapping");
+  }
+
+  bool has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
+  YAML::Node at(const std::string& key) const { return has(key) ? node_[key] : YAML::Node(); }
+
+  template <class T>
+  void get(const std::string& key, T& value) {
+    used_.insert(key);
+    if (!has(key)) return;
+    const YAML::Node v = node_[key];
+    if (!v.IsScalar()) fail(key, v, std::string("expected ") + type_name<T>() + ", got a list or mapping");
+    value = scalar<T>(v, key);
+  }
+
+  template <class T>
+  void get_list(const std::string& key, std::vector<T>& value, size_t exact_size = 0) {
+    used_.insert(key);
+    if (!has(key)) return;
+    const YAML::Node v = node_[key];
+    const std::string want = std::string("expected a non-empty list of ") + type_name<T>() + "s";
+    if (!v.IsSequence() || v.size() == 0) fail(key, v, want);
+    if (exact_size && v.size() != exact_size)
+      fail(key, v, "expected " + std::to_string(exact_size) + " values, got " + std::to_string(v.size()));
+    std::vector<T> out;
+    for (const YAML::Node& x : v) {
+      if (!x.IsScalar()) fail(key, x, want);
+      out.push_back(scalar<T>(x, key));
+    }
+    value = std::move(out);
+  }
+
+  Section child(const std::string& key) {
+    used_.insert(key);
+    return Section(has(key) ? node_[key] : YAML::Node(), path(key), source_);
+  }
+
+  void require(const std::string& key) const {
+    if (!has(key)) fail_at(source_, path(key), node_, "missing");
+  }
+
+  void finish() const {
+    if (!node_ || !node_.IsMap()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (!used_.count(key)) fail(key, kv.first, "unknown key");
+    }
+  }
+
+  [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& what) const {
+    fail_at(source_, path(key), at, what);
+  }
+  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
+  const std::string& source() const { return source_; }
+
+ private:
+  template <class T>
+  static const char* type_name() {
+    if constexpr (std::is_same_v<T, int64_t>) return "integer";
+    else if constexpr (std::is_same_v<T, std::string>) return "string";
+    else return "number";
+  }
+  template <class T>
+  T scalar(const YAML::Node& v, const std::string& key) const {
+    try {
+      if constexpr (std::is_same_v<T, float>) {
+        const double d = v.as<double>();
+        if (!std::isfinite(d)) throw YAML::Exception(v.Mark(), "");
+        return static_cast<float>(d);
+      } else {
+        return v.as<T>();
+      }
+    } catch (const YAML::Exception&) {
+      fail(key, v, std::string("expected a finite ") + type_name<T>() + ", got '" + v.Scalar() + "'");
+    }
+  }
+
+  YAML::Node node_;
+  std::string prefix_, source_;
+  std::set<std::string> used_;
+};
+
+YAML::Node parse_yaml(const std::string& text, const std::string& source) {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(source + ": not valid YAML: " + e.what());
+  }
+}
+
+VoxelGrid parse_grid(Section s) {
+  VoxelGrid g;
+  s.get("resolution", g.resolution);
+  std::vector<float> min(g.min.begin(), g.min.end());
+  s.get_list("min", min, 3);
+  std::copy(min.begin(), min.end(), g.min.begin());
+  s.get("extent", g.extent);
+  s.finish();
+  return g;
+}
+
+PointBackboneConfig parse_point(Section s) {
+  PointBackboneConfig c;
+  s.get_list("planes", c.planes);
+  s.get_list("blocks", c.blocks);
+  s.get_list("strides", c.strides);
+  s.get_list("nsample", c.nsample);
+  s.get("share_planes", c.share_planes);
+  s.finish();
+  return c;
+}
+
+UNetBackboneConfig parse_unet(Section s) {
+  UNetBackboneConfig c;
+  s.get_list("widths", c.widths);
+  std::string norm = norm_name(c.norm);
+  s.get("norm", norm);
+  if (norm == "batch") c.norm = Norm::Batch;
+  else if (norm == "group") c.norm = Norm::Group;
+  else if (norm == "none") c.norm = Norm::None;
+  else s.fail("norm", s.at("norm"), "expected one of batch, group, none, got '" + norm + "'");
+  s.get("groups", c.groups);
+  s.finish();
+  return c;
+}
+
+// The backbone section of one net (`prefix` is its dotted path, for messages); keys of the other backbone are
+// unknown keys.
+void parse_backbone(Section& s, ModelConfig& c) {
+  if (c.uses_point_backbone()) {
+    s.require("point_transformer");
+    c.point = parse_point(s.child("point_transformer"));
+  } else {
+    s.require("unet");
+    c.unet = parse_unet(s.child("unet"));
+  }
+}
+
+NetKind parse_kind(const std::string& name, const Section& s) {
+  for (NetKind k : kAllKinds)
+    if (name == net_kind_name(k)) return k;
+  s.fail("net", s.at("net"), "expected one of hold, push, aggregation, joint, got '" + name + "'");
+}
+
+void emit_list(YAML::Emitter& out, const std::vector<int64_t>& v) {
+  out << YAML::Flow << YAML::BeginSeq;
+  for (int64_t x : v) out << x;
+  out << YAML::EndSeq;
+}
+
+}  // namespace
+
+void ModelConfig::validate(const std::string& source) const {
+  auto bad = [&](const std::string& key, const std::string& what) {
+    throw std::runtime_error(source + ": key '" + key + "': " + what);
+  };
+  if (grid.resolution < 1) bad("grid.resolution", "must be >= 1, got " + std::to_string(grid.resolution));
+  if (!(grid.extent > 0) || !std::isfinite(grid.extent)) bad("grid.extent", "must be a positive number");
+  if (uses_point_backbone()) {
+    const auto& p = point;
+    const size_t L = p.planes.size();
+    const std::string pre = "point_transformer.";
+    if (L == 0) bad(pre + "planes", "must not be empty");
+    if (p.blocks.size() != L || p.strides.size() != L || p.nsample.size() != L)
+      bad(pre + "planes", "planes, blocks, strides and nsample must have the same length (planes has " +
+                              std::to_string(L) + ")");
+    if (p.share_planes < 1) bad(pre + "share_planes", "must be >= 1");
+    for (size_t i = 0; i < L; ++i) {
+      const std::string at = "[" + std::to_string(i) + "]";
+      if (p.planes[i] < 1 || p.planes[i] % p.share_planes != 0)
+        bad(pre + "planes", "planes" + at + " = " + std::to_string(p.planes[i]) +
+                                " is not a positive multiple of share_planes = " + std::to_string(p.share_planes));
+      if (p.blocks[i] < 0) bad(pre + "blocks", "blocks" + at + " must be >= 0");
+      if (p.strides[i] < 1) bad(pre + "strides", "strides" + at + " must be >= 1");
+      if (p.nsample[i] < 1) bad(pre + "nsample", "nsample" + at + " must be >= 1");
+    }
+    // The head predicts on the first level's points: keeping one output per input point needs stride 1 there.
+    if (p.strides[0] != 1) bad(pre + "strides", "strides[0] must be 1 (one output per input point)");
+  } else {
+    const auto& u = unet;
+    if (u.widths.empty()) bad("unet.widths", "must not be empty");
+    for (size_t i = 0; i < u.widths.size(); ++i) {
+      if (u.widths[i] < 1) bad("unet.widths", "widths[" + std::to_string(i) + "] must be >= 1");
+      if (u.norm == Norm::Group && (u.groups < 1 || u.widths[i] % u.groups != 0))
+        bad("unet.groups", std::to_string(u.groups) + " groups must divide widths[" + std::to_string(i) +
+                               "] = " + std::to_string(u.widths[i]));
+    }
+    const int64_t factor = int64_t{1} << (u.widths.size() - 1);
+    if (u.widths.size() > 20 || grid.resolution % factor != 0)
+      bad("unet.widths", std::to_string(u.widths.size()) + " levels halve the grid " +
+                             std::to_string(u.widths.size() - 1) + " times: grid.resolution " +
+                             std::to_string(grid.resolution) + " must be a multiple of " + std::to_string(factor));
+  }
+}
+
+std::string ModelConfig::to_yaml() const {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  out << YAML::Key << "net" << YAML::Value << net_kind_name(kind);
+  out << YAML::Key << "grid" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "resolution" << YAML::Value << grid.resolution;
+  out << YAML::Key << "min" << YAML::Value << YAML::Flow << YAML::BeginSeq << grid.min[0] << grid.min[1]
+      << grid.min[2] << YAML::EndSeq;
+  out << YAML::Key << "extent" << YAML::Value << grid.extent;
+  out << YAML::EndMap;
+  if (uses_point_backbone()) {
+    out << YAML::Key << "point_transformer" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "planes" << YAML::Value;
+    emit_list(out, point.planes);
+    out << YAML::Key << "blocks" << YAML::Value;
+    emit_list(out, point.blocks);
+    out << YAML::Key << "strides" << YAML::Value;
+    emit_list(out, point.strides);
+    out << YAML::Key << "nsample" << YAML::Value;
+    emit_list(out, point.nsample);
+    out << YAML::Key << "share_planes" << YAML::Value << point.share_planes;
+    out << YAML::EndMap;
+  } else {
+    out << YAML::Key << "unet" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "widths" << YAML::Value;
+    emit_list(out, unet.widths);
+    out << YAML::Key << "norm" << YAML::Value << norm_name(unet.norm);
+    out << YAML::Key << "groups" << YAML::Value << unet.groups;
+    out << YAML::EndMap;
+  }
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+bool ModelConfig::operator==(const ModelConfig& o) const {
+  if (kind != o.kind || !(grid == o.grid)) return false;
+  return uses_point_backbone() ? point == o.point : unet == o.unet;
+}
+
+const ModelConfig& ModelPreset::get(NetKind kind) const {
+  switch (kind) {
+    case NetKind::Hold: return hold;
+    case NetKind::Push: return push;
+    case NetKind::Aggregation: return aggregation;
+    case NetKind::Joint: return joint;
+  }
+  throw std::invalid_argument("ModelPreset::get: unknown net kind");
+}
+
+ModelConfig parse_model_config(const std::string& text, const std::string& source) {
+  const YAML::Node root = parse_yaml(text, source);
+  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty model config");
+  Section s(root, "", source);
+  s.require("net");
+  std::string name;
+  s.get("net", name);
+  ModelConfig c;
+  c.kind = parse_kind(name, s);
+  s.require("grid");
+  c.grid = parse_grid(s.child("grid"));
+  parse_backbone(s, c);
+  s.finish();
+  c.validate(source);
+  return c;
+}
+
+ModelPreset parse_model_preset(const std::string& text, const std::string& source) {
+  const YAML::Node root = parse_yaml(text, source);
+  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty model preset");
+  Section s(root, "", source);
+  s.require("grid");
+  const VoxelGrid grid = parse_grid(s.child("grid"));
+  ModelPreset preset;
+  ModelConfig* slots[] = {&preset.hold, &preset.push, &preset.aggregation, &preset.joint};  // kAllKinds order
+  for (NetKind kind : kAllKinds) {
+    const std::string key = net_kind_name(kind);
+    s.require(key);
+    Section net = s.child(key);
+    ModelConfig c;
+    c.kind = kind;
+    c.grid = grid;
+    parse_backbone(net, c);
+    net.finish();
+    try {
+      c.validate(source);
+    } catch (const std::runtime_error& e) {  // name the net section the bad value sits in
+      const std::string msg = e.what(), head = source + ": key '";
+      throw std::runtime_error(msg.rfind(head, 0) == 0 && msg.compare(head.size(), 5, "grid.") != 0
+                                   ? head + key + "." + msg.substr(head.size())
+                                   : msg);
+    }
+    *slots[static_cast<int>(kind)] = c;
+  }
+  s.finish();
+  return preset;
+}
+
+ModelPreset load_model_preset(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open model preset");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_model_preset(ss.str(), path);
+}
+
+}  // namespace sfa::models

@@ -1,0 +1,96 @@
+// Model configs of the SfA networks (SPEC §4): which net, the voxel grid it works on, and its backbone widths.
+//
+// Two YAML forms (models/README.md documents both, configs/models/*.yaml are the presets):
+//  * a preset file: top-level `grid` plus one section per net (`hold`, `push`, `aggregation`, `joint`), each
+//    holding its backbone (`point_transformer` for hold/push, `unet` for aggregation/joint);
+//  * one net's config (what a checkpoint stores in its `config` attribute): `net: <kind>`, `grid`, backbone.
+// Parsing is strict: an unknown key, a wrong type or an inconsistent value throws std::runtime_error
+// "<source>: key '<dotted.key>' (line N): <what is wrong>", before any model is built.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sfa::models {
+
+inline constexpr int64_t kPointChannels = 9;    // P_t per point: xyz, normal, rgb
+inline constexpr int64_t kVoxelChannels = 7;    // V_t per voxel: occupancy, mean normal, mean rgb
+inline constexpr int64_t kHistoryChannels = 7;  // d: 0 free space, 1 base + undiscovered, 2..6 discovered parts
+inline constexpr int64_t kHoldInputChannels = kPointChannels + kHistoryChannels;  // 16 (counts xyz)
+inline constexpr int64_t kPushInputChannels = kHoldInputChannels + 1;             // 17: + distance to the hold point
+inline constexpr int64_t kAggregationInputChannels = kHistoryChannels + 2 * kVoxelChannels;  // 21
+inline constexpr int64_t kJointInputChannels = 2 * kVoxelChannels;                         // 14
+inline constexpr int64_t kJointOutputChannels = 5;  // type logit, axis (3), revolute pivot distance
+
+enum class NetKind { Hold, Push, Aggregation, Joint };
+const char* net_kind_name(NetKind kind);  // "hold", "push", "aggregation", "joint"
+
+// The world box of the voxel grid, SPEC §2: [min, min + extent]^3 at `resolution` voxels per axis.
+struct VoxelGrid {
+  std::array<float, 3> min{-1.5f, -1.5f, -1.5f};
+  float extent = 3.0f;
+  int64_t resolution = 48;  // v
+  float voxel_size() const { return extent / static_cast<float>(resolution); }
+  bool operator==(const VoxelGrid& o) const {
+    return min == o.min && extent == o.extent && resolution == o.resolution;
+  }
+};
+
+// Point Transformer backbone of hold/push (nn::PointTransformerConfig without the channel counts, which the
+// net kind fixes). `blocks` counts the PointTransformerBlocks after each TransitionDown: the reference's
+// blocks [2,3,4,6,3] (which count the TransitionDown too) are [1,2,3,5,2] here.
+struct PointBackboneConfig {
+  std::vector<int64_t> planes{32, 64, 128, 256, 512};
+  std::vector<int64_t> blocks{1, 2, 3, 5, 2};
+  std::vector<int64_t> strides{1, 4, 4, 4, 4};
+  std::vector<int64_t> nsample{8, 16, 16, 16, 16};
+  int64_t share_planes = 8;
+  bool operator==(const PointBackboneConfig& o) const {
+    return planes == o.planes && blocks == o.blocks && strides == o.strides && nsample == o.nsample &&
+           share_planes == o.share_planes;
+  }
+};
+
+enum class Norm { Batch, Group, None };
+const char* norm_name(Norm norm);  // "batch", "group", "none"
+
+// 3D U-Net backbone of aggregation/joint: one level per width (widths[0] at full resolution, each further level
+// halves the grid), normalisation after every 3x3x3 convolution.
+struct UNetBackboneConfig {
+  std::vector<int64_t> widths{16, 32, 64};
+  Norm norm = Norm::Batch;
+  int64_t groups = 8;  // GroupNorm groups (norm = group only); must divide every width
+  bool operator==(const UNetBackboneConfig& o) const {
+    return widths == o.widths && norm == o.norm && groups == o.groups;
+  }
+};
+
+struct ModelConfig {
+  NetKind kind = NetKind::Hold;
+  VoxelGrid grid;
+  PointBackboneConfig point;  // used by hold / push
+  UNetBackboneConfig unet;    // used by aggregation / joint
+
+  bool uses_point_backbone() const { return kind == NetKind::Hold || kind == NetKind::Push; }
+  // Throws std::runtime_error "<source>: key '<key>': <what>" on an inconsistent value.
+  void validate(const std::string& source) const;
+  // The single-net YAML form (only the backbone this kind uses); parse_model_config(to_yaml()) == *this.
+  std::string to_yaml() const;
+  bool operator==(const ModelConfig& o) const;
+};
+
+// The four nets of one preset file.
+struct ModelPreset {
+  ModelConfig hold, push, aggregation, joint;
+  const ModelConfig& get(NetKind kind) const;
+};
+
+// Single-net form from text; `source` names where it came from in error messages (a file, "<file>: config
+// attribute", ...).
+ModelConfig parse_model_config(const std::string& yaml_text, const std::string& source);
+// Preset form from text / from a file (a missing or unreadable file is an error naming it).
+ModelPreset parse_model_preset(const std::string& yaml_text, const std::string& source);
+ModelPreset load_model_preset(const std::string& path);
+
+}  // namespace sfa::models

@@ -7,6 +7,7 @@
 
 #include "nn/kernels/point_attention.h"
 #include "nn/kernels/point_bn_relu.h"
+#include "nn/kernels/point_posenc.h"
 #include "nn/kernels/point_interp.h"
 #include "nn/kernels/point_knn.h"
 #include "tensor/autograd.h"
@@ -350,6 +351,43 @@ Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
                      });
                      return {gx, gw, gb};
                    });
+}
+
+// --- narrow linear ------------------------------------------------------------------------------------------
+
+Tensor narrow_linear(const Tensor& x, const Linear& lin) {
+  const char* op = "narrow_linear";
+  check_features(op, "x", x, 2);
+  const int64_t N = x.size(0), in = lin.in_features, C = lin.out_features;
+  if (x.size(1) != in || in > kernels::kMaxNarrowInputs)
+    fail(op, "x " + x.str() + " for Linear(" + std::to_string(in) + " -> " + std::to_string(C) + "), which needs <= " +
+                 std::to_string(kernels::kMaxNarrowInputs) + " inputs");
+  check_same_dtype(op, x, lin.weight);
+  const bool has_bias = lin.bias.defined();
+  Tensor out = Tensor::empty({N, C}, x.dtype());
+  dispatch_float(x.dtype(), op, [&](auto tag) {
+    using T = decltype(tag);
+    kernels::narrow_linear_forward<T>(x.data<T>(), N, in, lin.weight.data<T>(), has_bias ? lin.bias.data<T>() : nullptr,
+                                      C, out.data<T>());
+  });
+  std::vector<Tensor> inputs{x, lin.weight};
+  if (has_bias) inputs.push_back(lin.bias);
+  if (!needs_graph(inputs)) return out;
+  const Tensor xd = x.detach(), wd = lin.weight.detach();
+  const bool need_x = x.requires_grad();
+  return record_op(op, out, inputs, [xd, wd, N, in, C, has_bias, need_x](const Tensor& g) -> std::vector<Tensor> {
+    Tensor gx = need_x ? Tensor::empty({N, in}, g.dtype()) : Tensor();
+    Tensor gw = Tensor::empty({C, in}, g.dtype()), gb = has_bias ? Tensor::empty({C}, g.dtype()) : Tensor();
+    dispatch_float(g.dtype(), "narrow_linear backward", [&](auto tag) {
+      using T = decltype(tag);
+      kernels::narrow_linear_backward<T>(xd.data<T>(), g.data<T>(), N, in, wd.data<T>(), C,
+                                         need_x ? gx.data<T>() : nullptr, gw.data<T>(),
+                                         has_bias ? gb.data<T>() : nullptr);
+    });
+    std::vector<Tensor> grads{gx, gw};
+    if (has_bias) grads.push_back(gb);
+    return grads;
+  });
 }
 
 // --- interpolation --------------------------------------------------------------------------------------------

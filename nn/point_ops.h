@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "nn/kernels/point_group.h"
+#include "nn/linear.h"
 #include "nn/norm.h"
 #include "tensor/tensor.h"
 
@@ -69,6 +70,11 @@ Tensor neighbour_max(const Tensor& x);
 // in place (momentum, unbiased variance); in eval mode the running statistics normalise. Differentiable w.r.t.
 // x, bn.weight and bn.bias. Throws on training with a single row (as PyTorch).
 Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu = true);
+
+// lin(x) for a Linear with few inputs (in_features <= 8, e.g. the position encoding's Linear(3, C) over n * k rows)
+// as one direct op instead of a K = 3 GEMM plus a bias pass. x [N, in] -> [N, out]; differentiable w.r.t. x,
+// lin.weight and lin.bias.
+Tensor narrow_linear(const Tensor& x, const Linear& lin);
 
 // Inverse-distance interpolation of coarse features onto fine points with the k = 3 nearest coarse points of the
 // same cloud (k' = neighbour_count(3, coarse_offsets)); weights (1/(d + 1e-8)) normalised, as pointops.

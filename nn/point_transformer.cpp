@@ -56,7 +56,7 @@ Tensor PointTransformerLayer::forward(const Tensor& p, const Tensor& x, const Ne
   const Tensor q = linear_q->forward(x), key = linear_k->forward(x), value = linear_v->forward(x);
   // delta = theta(p_j - p_i), [n, k, C]
   Tensor delta = rows(relative_xyz(p, p, nb));
-  delta = linear_p3->forward(batch_norm_relu(linear_p0->forward(delta), *linear_p1));
+  delta = narrow_linear(batch_norm_relu(narrow_linear(delta, *linear_p0), *linear_p1), *linear_p3);
   delta = reshape(delta, {n, k, planes});
   // attention logits gamma(k_j - q_i + delta), [n, k, C / s]
   Tensor w = rows(grouped_subtract(key, q, delta, nb));

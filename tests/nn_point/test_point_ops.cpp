@@ -182,3 +182,31 @@ TEST(PointOps, FusedBatchNormReluMatchesBatchNorm1dThenRelu) {
   EXPECT_THROW(batch_norm_relu(Tensor::zeros({1, 3}), bn), std::invalid_argument);  // one row in training
   EXPECT_THROW(batch_norm_relu(Tensor::zeros({4, 2}), bn), std::invalid_argument);  // wrong channel count
 }
+
+// The direct few-input Linear against nn::Linear::forward (matmul + bias): same outputs and gradients; FD in double.
+TEST(PointOps, NarrowLinearMatchesLinear) {
+  for (bool bias : {true, false}) {
+    Rng rng(31);
+    Linear lin(3, 20, bias, rng);
+    sfa::testing::module_to_double(lin);
+    const Tensor x0 = random_tensor({1100, 3}, 32), R = random_tensor({1100, 20}, 33);
+    Tensor xa = x0.clone().detach().set_requires_grad(true), xb = x0.clone().detach().set_requires_grad(true);
+    const Tensor ya = narrow_linear(xa, lin);
+    sum(mul(ya, R)).backward();
+    const Tensor gw = lin.weight.grad(), gb = bias ? lin.bias.grad() : Tensor();
+    lin.zero_grad();
+    const Tensor yb = lin.forward(xb);
+    sum(mul(yb, R)).backward();
+    EXPECT_LE(max_rel_error(ya, yb), 1e-12);
+    EXPECT_LE(max_rel_error(xa.grad(), xb.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(gw, lin.weight.grad()), 1e-12);
+    if (bias) {
+      EXPECT_LE(max_rel_error(gb, lin.bias.grad()), 1e-12);
+    }
+    sfa::testing::check_finite_differences([&](const std::vector<Tensor>& x) { return narrow_linear(x[0], lin); },
+                                           {random_tensor({7, 3}, 34)}, {}, {}, Tensor(), "narrow_linear");
+  }
+  Rng rng(35);
+  Linear wide(9, 4, true, rng);
+  EXPECT_THROW(narrow_linear(Tensor::zeros({2, 9}), wide), std::invalid_argument);
+}

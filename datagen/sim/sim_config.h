@@ -29,7 +29,10 @@ struct SimConfig {
 
   // Push action: a force of push_force along the push direction at the push point, for push_steps steps, then
   // settle_steps steps without force; joint velocities are zeroed afterwards (the object has settled).
-  double push_force = 1.0;
+  // Quasi-static rule of thumb: a push moves a joint by about push_force * lever * push_steps * time_step /
+  // joint_damping = 0.5 * lever rad (revolute, lever = distance of the push line from the axis) or 0.5 units
+  // (prismatic, along the axis), capped by the limits; so parts pushed at >= 0.2 from their axis count as moved.
+  double push_force = 2.0;
   int push_steps = 120;             // 0.5 s
   int settle_steps = 240;           // 1 s
 

@@ -3,7 +3,7 @@
 // motion, moves by more than the "moved" threshold (or to its limit when the whole range is smaller), stays within
 // its limits, and leaves the other limited joints where they were. The force is chosen so that the generalised
 // force on the joint is 1 (force x lever = 1): pushes are quasi-static (SimConfig), so a caster wheel with a
-// 0.05 lever would turn 20x less than a door under the default unit force.
+// 0.05 lever would turn 20x less than a door under the same force.
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -155,7 +155,7 @@ TEST(Simulation, PushIsDeterministic) {
 
 TEST(Simulation, LargerForceMovesFurther) {
   SimConfig strong;
-  strong.push_force = 2.0;
+  strong.push_force = 2.0 * strong.push_force;
   Simulation weak_sim(door()), strong_sim(door(), strong);
   const double weak_dq = weak_sim.push(kDoorFreeEdge, kOpenDoor).dq[0];
   const double strong_dq = strong_sim.push(kDoorFreeEdge, kOpenDoor).dq[0];
@@ -204,15 +204,17 @@ TEST(Simulation, LightPartsMoveQuasiStatically) {
   Simulation sim(light_parts());
   const SimConfig& c = sim.config();
   const double T = c.push_steps * c.time_step;
-  const double expected = (c.push_force - c.joint_friction) * T / c.joint_damping;  // 0.2488
+  const double expected = (c.push_force - c.joint_friction) * T / c.joint_damping;  // 0.4988
   PushResult r = sim.push(1, {-0.4, 0.05, 0.05}, {1, 0, 0});
   EXPECT_NEAR(r.dq[0], expected, 0.02 * expected);
   EXPECT_EQ(r.dq[1], 0.0);
-  // The hinged part, pushed at lever 0.1 along +y: torque +z, so q grows (the sign a too-light part once flipped).
+  // The hinged part, pushed at lever 0.1 along +y: torque +z, so q grows (the sign a too-light part once flipped);
+  // the lever shrinks as it turns, so a bit less than Q*T/c.
   r = sim.push(2, {0.6, -0.05, 0.05}, {0, 1, 0});
   EXPECT_GT(r.dq[1], 0.0);
-  EXPECT_LT(r.dq[1], 0.1 * T / c.joint_damping * 1.02);  // at most Q*T/c with Q = F * 0.1
-  EXPECT_GT(r.dq[1], 0.1 * T / c.joint_damping * 0.8);
+  const double lever_bound = c.push_force * 0.1 * T / c.joint_damping;  // Q*T/c with Q = F * 0.1
+  EXPECT_LT(r.dq[1], lever_bound * 1.02);
+  EXPECT_GT(r.dq[1], lever_bound * 0.8);
 }
 
 TEST(Simulation, BadArguments) {

@@ -138,12 +138,8 @@ std::string read_text(const fs::path& file) {
   return buf.str();
 }
 
-}  // namespace
-
-ArticulatedObject load_object(const fs::path& dir) {
-  if (!fs::is_directory(dir)) fail(dir, "object folder not found");
-  const fs::path urdf_file = dir / "mobility.urdf";
-  if (!fs::is_regular_file(urdf_file)) fail(dir, "no mobility.urdf in the object folder");
+// The URDF at `urdf_file` with meshes relative to `dir`, not yet normalised.
+ArticulatedObject read_urdf(const fs::path& urdf_file, const fs::path& dir) {
   const std::string xml = read_text(urdf_file);
   const RawUrdf raw = check_raw_xml(xml, urdf_file);
   const std::vector<std::string>& joint_file_order = raw.joint_order;
@@ -151,8 +147,6 @@ ArticulatedObject load_object(const fs::path& dir) {
 
   ArticulatedObject obj;
   obj.dir = dir;
-  obj.id = fs::path(dir).lexically_normal().filename().string();
-  if (obj.id.empty() || obj.id == ".") obj.id = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   const ObjectMeta meta = read_object_meta(dir / "meta.json");
   obj.category = meta.category;
   obj.source = meta.source;
@@ -222,7 +216,28 @@ ArticulatedObject load_object(const fs::path& dir) {
     obj.links[out.child_link].parent_joint = int(obj.joints.size());
     obj.joints.push_back(out);
   }
+  return obj;
+}
+
+}  // namespace
+
+ArticulatedObject load_object(const fs::path& dir) {
+  if (!fs::is_directory(dir)) fail(dir, "object folder not found");
+  const fs::path urdf_file = dir / "mobility.urdf";
+  if (!fs::is_regular_file(urdf_file)) fail(dir, "no mobility.urdf in the object folder");
+  ArticulatedObject obj = read_urdf(urdf_file, dir);
+  obj.id = fs::path(dir).lexically_normal().filename().string();
+  if (obj.id.empty() || obj.id == ".") obj.id = fs::absolute(dir).lexically_normal().parent_path().filename().string();
   normalize_into_unit_cube(obj);
+  return obj;
+}
+
+ArticulatedObject load_urdf(const fs::path& urdf_file, bool normalize) {
+  if (!fs::is_regular_file(urdf_file)) fail(urdf_file, "URDF file not found");
+  const fs::path dir = urdf_file.parent_path().empty() ? fs::path(".") : urdf_file.parent_path();
+  ArticulatedObject obj = read_urdf(urdf_file, dir);
+  obj.id = urdf_file.stem().string();
+  if (normalize) normalize_into_unit_cube(obj);
   return obj;
 }
 

@@ -8,4 +8,9 @@
 
 namespace sfa::datagen {
 ArticulatedObject load_object(const std::filesystem::path& dir);
+
+// Any URDF file (e.g. one written by `sfa infer`), meshes relative to its folder, meta.json beside it optional.
+// id = the file name without extension. With normalize = false the file's coordinates are kept as they are
+// (scale 1, offset 0), e.g. for a model that was written in the normalised unit already.
+ArticulatedObject load_urdf(const std::filesystem::path& urdf_file, bool normalize = true);
 }  // namespace sfa::datagen

@@ -124,3 +124,30 @@ TEST(ObjectMeta, JsonStringLookup) {
 
 }  // namespace
 }  // namespace sfa::datagen
+
+namespace sfa::datagen {
+namespace {
+
+// load_urdf reads any URDF file; without normalisation the file's own numbers come back (hinge origin (0,2,1),
+// slider limits [-0.5, 0.25], the cube vertex (1,1,1) + visual origin (0,1,0)).
+TEST(LoadUrdf, FileWithAndWithoutNormalisation) {
+  const auto urdf = kFixture / "mobility.urdf";
+  const ArticulatedObject raw = load_urdf(urdf, /*normalize=*/false);
+  EXPECT_EQ(raw.id, "mobility");
+  EXPECT_EQ(raw.category, "HingeFixture");
+  EXPECT_EQ(raw.scale, 1.0);
+  EXPECT_EQ(raw.offset, Eigen::Vector3d::Zero());
+  EXPECT_TRUE(raw.joints[1].origin.translation().isApprox(Eigen::Vector3d(0, 2, 1)));
+  EXPECT_DOUBLE_EQ(raw.joints[2].lower, -0.5);
+  EXPECT_DOUBLE_EQ(raw.joints[2].upper, 0.25);
+  EXPECT_TRUE(raw.links[1].visual.vertices[6].isApprox(Eigen::Vector3f(1, 2, 1)));
+
+  const ArticulatedObject normalised = load_urdf(urdf);
+  const ArticulatedObject folder = load_object(kFixture);
+  EXPECT_EQ(normalised.scale, folder.scale);
+  EXPECT_EQ(normalised.links[2].visual.vertices, folder.links[2].visual.vertices);
+  EXPECT_THROW(load_urdf(kFixture / "missing.urdf"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace sfa::datagen

@@ -117,6 +117,8 @@ struct MeshLoader {
     if (it == loaded.end()) it = loaded.emplace(path, load_obj_mesh(path, textures)).first;
     Mesh mesh = it->second;
     const Eigen::Isometry3d t = to_isometry(origin);
+    if (!t.matrix().allFinite())
+      fail(urdf_file, "link '" + link + "' <" + element + "> has a non-finite <origin>");
     const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
     for (auto& v : mesh.vertices) v = (t * scale.cwiseProduct(v.cast<double>())).cast<float>();
     return mesh;
@@ -190,6 +192,7 @@ ArticulatedObject read_urdf(const fs::path& urdf_file, const fs::path& dir) {
     out.parent_link = link_index.at(j->parent_link_name);
     out.child_link = link_index.at(j->child_link_name);
     out.origin = to_isometry(j->parent_to_joint_origin_transform);
+    if (!out.origin.matrix().allFinite()) fail(urdf_file, "joint '" + j->name + "' has a non-finite <origin>");
     const Eigen::Vector3d axis(j->axis.x, j->axis.y, j->axis.z);
     switch (j->type) {
       case urdf::Joint::REVOLUTE: out.type = JointType::Revolute; break;

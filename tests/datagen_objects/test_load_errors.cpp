@@ -109,6 +109,18 @@ TEST(LoadErrors, UrdfdomSemanticErrorNamesTheUrdf) {
   EXPECT_NE(msg.find("invalid URDF"), std::string::npos) << msg;
 }
 
+TEST(LoadErrors, NonFiniteJointOriginNamesUrdfAndJoint) {
+  TempObjectDir d;
+  write_valid_meshes(d);
+  d.write("mobility.urdf",
+          one_joint_urdf("textured_objs/base.obj", "textured_objs/part.obj",
+                         "<joint name=\"bad_origin\" type=\"revolute\"><origin xyz=\"nan 0 0\"/><axis xyz=\"0 0 1\"/>"
+                         "<parent link=\"base\"/><child link=\"part\"/><limit lower=\"0\" upper=\"1\"/></joint>"));
+  const std::string msg = load_error(d.path());
+  EXPECT_NE(msg.find((d.path() / "mobility.urdf").string()), std::string::npos) << msg;
+  EXPECT_TRUE(msg.find("bad_origin") != std::string::npos || msg.find("invalid URDF") != std::string::npos) << msg;
+}
+
 TEST(LoadErrors, MalformedMetaJsonNamesTheFile) {
   TempObjectDir d;
   write_valid_meshes(d);

@@ -7,17 +7,26 @@ namespace sfa::nn::kernels {
 
 namespace {
 
-// out[b * C + c] = sum over the rows of block b of f(row, c), in double; blocks run in parallel.
-template <typename F>
+// Per-channel sums over all rows of f's per-row contributions. Each block of kRowBlock rows accumulates in T
+// (vectorises at full width), block totals are added in double in block order: deterministic for any thread
+// count, and the float rounding stays that of a 512-term sum.
+template <typename T, typename F>
 std::vector<double> block_sums(int64_t N, int64_t C, int per_channel, F f) {
-  const int64_t blocks = (N + kRowBlock - 1) / kRowBlock;
-  std::vector<double> part(blocks * per_channel * C, 0.0);
-#pragma omp parallel for schedule(static)
-  for (int64_t b = 0; b < blocks; ++b) f(b * kRowBlock, std::min(N, (b + 1) * kRowBlock), part.data() + b * per_channel * C);
-  // Combine in block order (deterministic).
-  std::vector<double> total(per_channel * C, 0.0);
+  const int64_t blocks = (N + kRowBlock - 1) / kRowBlock, width = per_channel * C;
+  std::vector<double> part(blocks * width, 0.0);
+#pragma omp parallel
+  {
+    std::vector<T> acc(width);
+#pragma omp for schedule(static)
+    for (int64_t b = 0; b < blocks; ++b) {
+      std::fill(acc.begin(), acc.end(), T(0));
+      f(b * kRowBlock, std::min(N, (b + 1) * kRowBlock), acc.data());
+      for (int64_t e = 0; e < width; ++e) part[b * width + e] = acc[e];
+    }
+  }
+  std::vector<double> total(width, 0.0);
   for (int64_t b = 0; b < blocks; ++b)
-    for (int64_t c = 0; c < per_channel * C; ++c) total[c] += part[b * per_channel * C + c];
+    for (int64_t e = 0; e < width; ++e) total[e] += part[b * width + e];
   return total;
 }
 
@@ -25,16 +34,16 @@ std::vector<double> block_sums(int64_t N, int64_t C, int per_channel, F f) {
 
 template <typename T>
 void row_batch_stats(const T* x, int64_t N, int64_t C, T* mean, T* var) {
-  const std::vector<double> s = block_sums(N, C, 1, [&](int64_t r0, int64_t r1, double* acc) {
+  const std::vector<double> s = block_sums<T>(N, C, 1, [&](int64_t r0, int64_t r1, T* acc) {
     for (int64_t r = r0; r < r1; ++r)
       for (int64_t c = 0; c < C; ++c) acc[c] += x[r * C + c];
   });
   std::vector<T> m(C);
   for (int64_t c = 0; c < C; ++c) m[c] = T(s[c] / double(N));
-  const std::vector<double> q = block_sums(N, C, 1, [&](int64_t r0, int64_t r1, double* acc) {
+  const std::vector<double> q = block_sums<T>(N, C, 1, [&](int64_t r0, int64_t r1, T* acc) {
     for (int64_t r = r0; r < r1; ++r)
       for (int64_t c = 0; c < C; ++c) {
-        const double d = double(x[r * C + c]) - double(m[c]);
+        const T d = x[r * C + c] - m[c];
         acc[c] += d * d;
       }
   });
@@ -69,15 +78,15 @@ template <typename T>
 void row_bn_backward(const T* x, const T* y, const T* gy, int64_t N, int64_t C, const T* mean, const T* invstd,
                      const T* gamma, bool relu, bool batch_stats, T* gx, T* ggamma, T* gbeta) {
   // gz = gy * [y > 0]; sums of gz and gz * xhat per channel.
-  const std::vector<double> s = block_sums(N, C, 2, [&](int64_t r0, int64_t r1, double* acc) {
-    double* sg = acc;
-    double* sgx = acc + C;
+  const std::vector<double> s = block_sums<T>(N, C, 2, [&](int64_t r0, int64_t r1, T* acc) {
+    T* sg = acc;
+    T* sgx = acc + C;
     for (int64_t r = r0; r < r1; ++r)
       for (int64_t c = 0; c < C; ++c) {
         const int64_t e = r * C + c;
         const T gz = (!relu || y[e] > T(0)) ? gy[e] : T(0);
         sg[c] += gz;
-        sgx[c] += double(gz) * double((x[e] - mean[c]) * invstd[c]);
+        sgx[c] += gz * ((x[e] - mean[c]) * invstd[c]);
       }
   });
   for (int64_t c = 0; c < C; ++c) {

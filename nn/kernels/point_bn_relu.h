@@ -1,7 +1,7 @@
 // BatchNorm over the rows of x [N, C] (per channel, PyTorch semantics) with an optional ReLU fused in: the
 // Point Transformer applies BN -> ReLU to [n * k, C] neighbour rows, where a channel-strided BatchNorm and a
 // separate ReLU would each stream (and allocate) the whole tensor again. Row blocks of kRowBlock rows are
-// reduced in double and combined in block order, so results do not depend on the thread count.
+// reduced in T and their totals combined in double in block order, so results do not depend on the thread count.
 #pragma once
 #include <cstdint>
 

@@ -6,6 +6,8 @@
 // 2e-4 (5e-3 for the whole network, where train-mode BatchNorm over a 4-point level amplifies float32 rounding).
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <set>
 
 #include "nn/point_transformer.h"
@@ -244,4 +246,28 @@ TEST(PointTransformer, BadConfigurationAndInputsAreClearErrors) {
     EXPECT_NE(std::string(e.what()).find("features must be [10, 3]"), std::string::npos) << e.what();
   }
   EXPECT_THROW(net.forward(p, Tensor::zeros({10, 3}), Offsets{9}), std::invalid_argument);
+}
+
+// Every point kernel reduces in a fixed order (reverse index, row blocks), so a block's forward and backward are
+// bit-identical with 1 and 2 threads (SPEC §2: same seed and config give the same outputs on one machine).
+TEST(PointTransformer, BlockIsBitIdenticalAcrossThreadCounts) {
+  std::vector<std::vector<float>> results[2];
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    Rng rng(8);
+    PointTransformerBlock block(16, 8, 8, rng);
+    Tensor p = Tensor::empty({600, 3}), x = Tensor::empty({600, 16});
+    uniform_(p, -1, 1, rng);
+    uniform_(x, -1, 1, rng);
+    x.set_requires_grad(true);
+    const Tensor out = block.forward(p, x, Offsets{600});
+    sum(mul(out, out)).backward();
+    auto& r = results[threads - 1];
+    r.push_back(out.to_vector<float>());
+    r.push_back(x.grad().to_vector<float>());
+    for (auto& [name, t] : block.named_parameters()) r.push_back(t.grad().to_vector<float>());
+  }
+  omp_set_num_threads(2);
+  ASSERT_EQ(results[0].size(), results[1].size());
+  for (size_t i = 0; i < results[0].size(); ++i) EXPECT_EQ(results[0][i], results[1][i]) << "tensor " << i;
 }

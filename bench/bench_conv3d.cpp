@@ -1,8 +1,11 @@
 // Conv3d 3x3x3 (stride 1, padding 1, bias) forward + backward (grad input, grad weight, grad bias), batch 1, on the
-// sfa kernels. Prints one line "sfa_s=<best seconds of one fwd+bwd> sfa_gflops=<..> peak_rss_mb=<..> tile=<..>";
-// scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line.
+// sfa kernels (nn/kernels/conv3d.h, what the autograd op nn::conv3d runs). Prints one line
+// "sfa_s=<best wall seconds of one fwd+bwd> cpu_s=<best process CPU seconds> sfa_gflops=<at sfa_s> peak_rss_mb=..";
+// scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line. FLOPs counted:
+// 3 x 2 x Cout x Cin x 27 x voxels (forward, grad input, grad weight; the bias sums are not counted).
 //   bench_conv3d --res 96 --cin 32 --cout 32 [--reps 3]
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -43,20 +46,26 @@ int main(int argc, char** argv) {
   const auto x = filled(cin * g.in_spatial()), w = filled(g.weight_numel()), b = filled(cout);
   const auto gy = filled(cout * g.out_spatial());
   std::vector<float> y(cout * g.out_spatial()), gx(x.size()), gw(w.size()), gb(cout);
-  double best = 1e30;
+  auto cpu_now = [] {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  double best = 1e30, best_cpu = 1e30;
   for (int64_t r = 0; r < reps + 1; ++r) {  // first run warms caches and page-faults the buffers
+    const double c0 = cpu_now();
     const auto t0 = std::chrono::steady_clock::now();
     k::conv3d_forward(g, x.data(), w.data(), b.data(), y.data());
     k::conv3d_backward_input(g, gy.data(), w.data(), gx.data());
     k::conv3d_backward_weight(g, x.data(), gy.data(), gw.data(), gb.data());
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (r > 0) best = std::min(best, s);
+    const double cs = cpu_now() - c0;
+    if (r > 0) best = std::min(best, s), best_cpu = std::min(best_cpu, cs);
   }
   const double flops = 3.0 * 2.0 * cout * cin * 27.0 * g.out_spatial();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("sfa_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f tile=%lld checksum=%.6g\n", best, flops / best * 1e-9,
-              ru.ru_maxrss / 1024.0, static_cast<long long>(k::conv3d_tile_columns(cin * 27)),
-              static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]));
+  std::printf("sfa_s=%.4f cpu_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f checksum=%.6g\n", best, best_cpu,
+              flops / best * 1e-9, ru.ru_maxrss / 1024.0, static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]));
   return 0;
 }

@@ -2,6 +2,9 @@
 # Benchmarks (not tests). Each prints BENCH lines comparing sfa with a reference measured in the same run.
 #   scripts/bench.sh gemm      sfa matmul vs OpenBLAS cblas_sgemm, 256..2048, 2 threads
 #   scripts/bench.sh pt        PointTransformerBlock fwd+bwd, C = 32 and 128, n = 2048, k = 16, vs PyTorch
+#   scripts/bench.sh conv3d    Conv3d 3x3x3 fwd+bwd, batch 1, 48^3 and 96^3, 21->16 and 32->32, vs PyTorch
+#   scripts/bench.sh observe   4 views 256x256 render + fusion + normals + FPS + voxels of a 3-part object (obs/s)
+#   scripts/bench.sh datagen   sfa datagen runs with the cpu-small and paper presets: steps/s and MB per episode
 #   scripts/bench.sh all       every benchmark below
 # Builds build/bench/* first (Release, -O3 -march=native). Threads: SFA_THREADS (default 2).
 set -euo pipefail
@@ -37,9 +40,51 @@ run_pt() {
   done
 }
 
+# Conv3d 3x3x3 (stride 1, pad 1, bias) forward + backward, batch 1, in sfa (bench/bench_conv3d.cpp, the kernels
+# behind nn::conv3d) and PyTorch (bench/torch_conv3d.py), same threads; best of 5 runs after a warm-up. The comment
+# line gives process CPU times, the steadier figure when other processes share the cores.
+run_conv3d() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build} res cfg sfa torch  # another build dir: SFA_BENCH_BUILD_DIR
+  cmake --build "$bdir" -j 2 --target bench_conv3d >/dev/null
+  for res in 48 96; do
+    for cfg in "21 16" "32 32"; do
+      set -- $cfg
+      sfa=$("$bdir"/bench/bench_conv3d --res "$res" --cin "$1" --cout "$2" --reps 5 | grep '^sfa_s=')
+      torch=$(/usr/bin/python3 bench/torch_conv3d.py --res "$res" --cin "$1" --cout "$2" --reps 5 \
+              --threads "$THREADS" | grep '^torch_s=')
+      awk -v n="conv3d-$res-$1-$2" -v a="$sfa" -v b="$torch" 'BEGIN {
+        split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa_s cpu_s sfa_gflops peak_rss_mb at 2 4 6 8; y: 2 4 6
+        printf "BENCH %s sfa_s=%s torch_s=%s speedup=%.2f sfa_gflops=%s peak_rss_mb=%s\n", n, x[2], y[2], y[2] / x[2], x[6], x[8];
+        printf "# %s cpu: sfa_cpu_s=%s torch_cpu_s=%s cpu_speedup=%.2f torch_peak_rss_mb=%s\n", n, x[4], y[4], y[4] / x[4], y[6] }'
+    done
+  done
+}
+
+# Datagen observations (bench/bench_observe.cpp): rasterise K = 4 views at 256x256 of a built-in 3-part cabinet,
+# fuse, voxel-downsample, PCL normals, FPS to 2048, sparse voxels; a sequential and a concurrent (one observation
+# per thread) BENCH line with the per-stage split, and the FPS comparison PCL vs fast. SFA_OBSERVE_OBJECT=DIR
+# benchmarks a PartNet-Mobility-layout folder instead.
+run_observe() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build}
+  cmake --build "$bdir" -j 2 --target bench_observe >/dev/null
+  "$bdir"/bench/bench_observe --views 4 --res 256 --steps 60 ${SFA_OBSERVE_OBJECT:+--object "$SFA_OBSERVE_OBJECT"}
+}
+
+# Whole datagen runs (bench/bench_datagen.cpp): procedural:train objects, episodes, shards and merge, with
+# configs/datagen/cpu-small.yaml (24 episodes) and paper.yaml (6 episodes). Goal: >= 10 steps/s for cpu-small on
+# 2 cores, < 2 MB per episode.
+run_datagen() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build}
+  cmake --build "$bdir" -j 2 --target bench_datagen >/dev/null
+  "$bdir"/bench/bench_datagen --configs configs/datagen --threads "$THREADS"
+}
+
 case "${1:-}" in
   gemm) run_gemm ;;
   pt) run_pt ;;
-  all) run_gemm; run_pt ;;
-  *) sed -n '2,7p' "$0"; exit 2 ;;
+  conv3d) run_conv3d ;;
+  observe) run_observe ;;
+  datagen) run_datagen ;;
+  all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen ;;
+  *) sed -n '2,10p' "$0"; exit 2 ;;
 esac

@@ -17,6 +17,33 @@ template <typename T>
 using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
 using Outer = Eigen::OuterStride<>;
 
+// Below this many multiply-adds a convolution runs on the calling thread: waking the team costs more, badly so
+// when other processes share the cores.
+constexpr int64_t kParallelWork = int64_t(1) << 22;
+int64_t conv_work(const Conv3dGeometry& g) {
+  return g.batch * g.out_spatial() * g.out_channels * g.in_channels * g.kernel_volume();
+}
+
+// Eigen single-threaded for the lifetime of the guard. Inside our OpenMP teams Eigen stays serial by itself, but a
+// small problem runs without a team (kParallelWork) and Eigen would then thread its GEMM with a different
+// blocking, giving results that depend on the thread count. Restores "unset" (0: follow OpenMP) when Eigen had no
+// explicit setting, else the previous value.
+class EigenSerial {
+ public:
+  EigenSerial() : prev_(Eigen::nbThreads()) {
+#ifdef _OPENMP
+    if (prev_ == omp_get_max_threads()) prev_ = 0;
+#endif
+    Eigen::setNbThreads(1);
+  }
+  ~EigenSerial() { Eigen::setNbThreads(prev_); }
+  EigenSerial(const EigenSerial&) = delete;
+  EigenSerial& operator=(const EigenSerial&) = delete;
+
+ private:
+  int prev_;
+};
+
 // Column buffers of about this many bytes (float) stay in the per-core L2 together with the GEMM's packed panels.
 constexpr int64_t kTileBytes = 1 << 20;
 
@@ -113,12 +140,18 @@ void col_gather_tile(const Conv3dGeometry& g, const T* gy, int64_t q0, int64_t c
   }
 }
 
-// Per-thread scratch that survives between calls: a fresh multi-MB vector per call would page-fault and memset.
+// Scratch that survives between calls, one per (calling thread, slot): a fresh multi-MB vector per call would
+// page-fault and memset. Slots: 0 = im2col / GEMM tile (per OpenMP thread), 1 = padded input, 2 = extended gy.
+// Sized by the largest call seen on that thread (at 96^3 x 32 channels about 120 MB each for slots 1 and 2).
 template <typename T>
-T* thread_scratch(size_t n) {
-  thread_local std::vector<T> buffer;
-  if (buffer.size() < n) buffer.resize(n);
-  return buffer.data();
+T* thread_scratch(size_t n, int slot = 0) {
+  thread_local std::vector<T> buffers[3];
+  std::vector<T>& b = buffers[slot];
+  if (b.size() < n) {
+    b = std::vector<T>();  // drop the old one first: no two copies alive
+    b.resize(n);
+  }
+  return b.data();
 }
 
 }  // namespace
@@ -164,7 +197,7 @@ void im2col_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bi
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
   const Eigen::Map<const ColMat<T>> wt(w, rows, g.out_channels);  // w[co][r] read as column-major rows x Cout
-#pragma omp parallel
+#pragma omp parallel if (conv_work(g) > kParallelWork)
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -193,7 +226,7 @@ void gather_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
   const Eigen::Map<const ColMat<T>> wgm(wg.data(), rows, g.in_channels);
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (IS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
-#pragma omp parallel
+#pragma omp parallel if (conv_work(g) > kParallelWork)
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -215,7 +248,7 @@ void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T*
   // A fixed number of chunks (from the shape only) bounds the partial buffers and fixes the summation order.
   const int64_t n_chunks = std::min<int64_t>(n_tiles, 32);
   std::vector<T> partial(static_cast<size_t>(n_chunks * wn));
-#pragma omp parallel
+#pragma omp parallel if (conv_work(g) > kParallelWork)
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -260,18 +293,33 @@ PaddedLayout padded_layout(const Conv3dGeometry& g) {
   return l;
 }
 
-// Xp for all images: [N][C][plane], zero outside the copied interior.
+// Xp for all images: [N][C][plane], zero outside the copied interior. Every element is written once (no memset
+// followed by a copy); the buffer is slot 1 of the calling thread's scratch.
 template <typename T>
-std::vector<T> pad_input(const Conv3dGeometry& g, const PaddedLayout& l, const T* x) {
-  std::vector<T> xp(static_cast<size_t>(g.batch * g.in_channels * l.plane), T(0));
+const T* pad_input(const Conv3dGeometry& g, const PaddedLayout& l, const T* x) {
+  T* xp = thread_scratch<T>(static_cast<size_t>(g.batch * g.in_channels * l.plane), 1);
   const int64_t p = g.padding;
-#pragma omp parallel for schedule(static)
-  for (int64_t nc = 0; nc < g.batch * g.in_channels; ++nc)
-    for (int64_t d = 0; d < g.in_d; ++d)
-      for (int64_t h = 0; h < g.in_h; ++h) {
-        const T* src = x + ((nc * g.in_d + d) * g.in_h + h) * g.in_w;
-        std::copy(src, src + g.in_w, xp.data() + nc * l.plane + (d + p) * l.hwp + (h + p) * l.wp + p);
+#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
+  for (int64_t nc = 0; nc < g.batch * g.in_channels; ++nc) {
+    T* plane = xp + nc * l.plane;
+    for (int64_t d = 0; d < l.dp; ++d) {
+      T* slice = plane + d * l.hwp;
+      if (d < p || d >= p + g.in_d) {
+        std::fill(slice, slice + l.hwp, T(0));
+        continue;
       }
+      std::fill(slice, slice + p * l.wp, T(0));
+      for (int64_t h = 0; h < g.in_h; ++h) {
+        T* row = slice + (h + p) * l.wp;
+        const T* src = x + ((nc * g.in_d + d - p) * g.in_h + h) * g.in_w;
+        std::fill(row, row + p, T(0));
+        std::copy(src, src + g.in_w, row + p);
+        std::fill(row + p + g.in_w, row + l.wp, T(0));
+      }
+      std::fill(slice + (p + g.in_h) * l.wp, slice + l.hwp, T(0));
+    }
+    std::fill(plane + l.dp * l.hwp, plane + l.plane, T(0));
+  }
   return xp;
 }
 
@@ -294,19 +342,19 @@ std::vector<T> weight_per_tap(const Conv3dGeometry& g, const T* w) {
 template <typename T>
 void implicit_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
   const PaddedLayout l = padded_layout(g);
-  const std::vector<T> xp = pad_input(g, l, x);
+  const T* xp = pad_input(g, l, x);
   const std::vector<T> wk = weight_per_tap(g, w);
   const int64_t k = g.kernel, cin = g.in_channels, cout = g.out_channels;
   const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial();
   const int64_t QS = g.out_d * l.hwp, tile = implicit_tile(cout);
   const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
-#pragma omp parallel
+#pragma omp parallel if (conv_work(g) > kParallelWork)
   {
     T* acc = thread_scratch<T>(static_cast<size_t>(tile * cout));
 #pragma omp for schedule(dynamic, 1)
     for (int64_t it = 0; it < n_tiles; ++it) {
       const int64_t n = it / tiles_per_image, q0 = (it % tiles_per_image) * tile, cols = std::min(tile, QS - q0);
-      const T* xn = xp.data() + n * cin * l.plane;
+      const T* xn = xp + n * cin * l.plane;
       Eigen::Map<ColMat<T>> yt(acc, cols, cout);
       for (int64_t kd = 0; kd < k; ++kd)
         for (int64_t kh = 0; kh < k; ++kh)
@@ -344,29 +392,37 @@ void implicit_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* 
 template <typename T>
 void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw) {
   const PaddedLayout l = padded_layout(g);
-  const std::vector<T> xp = pad_input(g, l, x);
+  const T* xp = pad_input(g, l, x);
   const int64_t k = g.kernel, kv = g.kernel_volume(), cin = g.in_channels, cout = g.out_channels;
   const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial(), QS = g.out_d * l.hwp;
-  std::vector<T> gy_ext(static_cast<size_t>(g.batch * cout * QS), T(0));
-#pragma omp parallel for schedule(static)
+  T* gy_ext = thread_scratch<T>(static_cast<size_t>(g.batch * cout * QS), 2);
+#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
   for (int64_t nc = 0; nc < g.batch * cout; ++nc)
-    for (int64_t od = 0; od < g.out_d; ++od)
-      for (int64_t oh = 0; oh < g.out_h; ++oh) {
+    for (int64_t od = 0; od < g.out_d; ++od) {
+      T* slice = gy_ext + nc * QS + od * l.hwp;
+      for (int64_t oh = 0; oh < l.hp; ++oh) {
+        T* row = slice + oh * l.wp;
+        if (oh >= g.out_h) {
+          std::fill(row, row + l.wp, T(0));
+          continue;
+        }
         const T* src = gy + nc * OS + od * OHW + oh * g.out_w;
-        std::copy(src, src + g.out_w, gy_ext.data() + nc * QS + od * l.hwp + oh * l.wp);
+        std::copy(src, src + g.out_w, row);
+        std::fill(row + g.out_w, row + l.wp, T(0));
       }
+    }
   const int64_t tile = implicit_tile(cout);
   const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
   const int64_t n_chunks = std::min<int64_t>(n_tiles, 32), wn = g.weight_numel();
   std::vector<T> partial(static_cast<size_t>(n_chunks * wn));  // per chunk: per tap a Cin x Cout block
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (conv_work(g) > kParallelWork)
   for (int64_t c = 0; c < n_chunks; ++c) {
     T* part = partial.data() + c * wn;
     std::fill(part, part + wn, T(0));
     for (int64_t it = c * n_tiles / n_chunks; it < (c + 1) * n_tiles / n_chunks; ++it) {
       const int64_t n = it / tiles_per_image, q0 = (it % tiles_per_image) * tile, cols = std::min(tile, QS - q0);
-      const T* xn = xp.data() + n * cin * l.plane;
-      const Eigen::Map<const ColMat<T>, 0, Outer> gyt(gy_ext.data() + n * cout * QS + q0, cols, cout, Outer(QS));
+      const T* xn = xp + n * cin * l.plane;
+      const Eigen::Map<const ColMat<T>, 0, Outer> gyt(gy_ext + n * cout * QS + q0, cols, cout, Outer(QS));
       for (int64_t kd = 0; kd < k; ++kd)
         for (int64_t kh = 0; kh < k; ++kh)
           for (int64_t kw = 0; kw < k; ++kw) {
@@ -390,7 +446,7 @@ void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, 
 template <typename T>
 void bias_gradient(const Conv3dGeometry& g, const T* gy, T* gb) {
   const int64_t OS = g.out_spatial();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
   for (int64_t co = 0; co < g.out_channels; ++co) {
     double sum = 0;  // double: a 96^3 sum in float would lose digits
     for (int64_t n = 0; n < g.batch; ++n) {
@@ -405,6 +461,7 @@ void bias_gradient(const Conv3dGeometry& g, const T* gy, T* gb) {
 
 template <typename T>
 void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+  EigenSerial serial;
   if (g.stride == 1)
     implicit_forward(g, x, w, bias, y);
   else
@@ -413,6 +470,7 @@ void conv3d_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bi
 
 template <typename T>
 void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
+  EigenSerial serial;
   if (g.stride == 1 && g.padding <= g.kernel - 1) {
     // Stride 1: the input gradient is the convolution of gy, padded by k-1-p, with the kernel flipped on all
     // three axes and its channel dims swapped.
@@ -432,6 +490,7 @@ void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
 
 template <typename T>
 void conv3d_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw, T* gb) {
+  EigenSerial serial;
   if (g.stride == 1)
     implicit_backward_weight(g, x, gy, gw);
   else

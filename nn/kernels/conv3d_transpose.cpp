@@ -48,7 +48,7 @@ void conv_transpose3d_forward(const ConvTranspose3dGeometry& g, const T* x, cons
   conv3d_backward_input(g.as_conv(), x, w, y);
   if (bias) {
     const int64_t S = g.out_spatial();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (g.batch * g.out_channels * S > (1 << 16))
     for (int64_t nc = 0; nc < g.batch * g.out_channels; ++nc) {
       const T b = bias[nc % g.out_channels];
       T* dst = y + nc * S;
@@ -68,7 +68,7 @@ void conv_transpose3d_backward_weight(const ConvTranspose3dGeometry& g, const T*
   conv3d_backward_weight<T>(g.as_conv(), gy, x, gw, nullptr);
   if (gb) {
     const int64_t S = g.out_spatial();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (g.batch * g.out_channels * S > (1 << 16))
     for (int64_t co = 0; co < g.out_channels; ++co) {
       double sum = 0;
       for (int64_t n = 0; n < g.batch; ++n) {

@@ -30,7 +30,7 @@ MaxPool3dGeometry MaxPool3dGeometry::make(const std::string& who, int64_t batch,
 template <typename T>
 void max_pool3d_forward(const MaxPool3dGeometry& g, const T* x, T* y, int64_t* argmax) {
   const int64_t IS = g.in_spatial(), OS = g.out_spatial(), HW = g.in_h * g.in_w, k = g.kernel, s = g.stride;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (g.batch * g.channels * IS > (1 << 16))
   for (int64_t plane = 0; plane < g.batch * g.channels; ++plane) {
     const T* src = x + plane * IS;
     T* dst = y + plane * OS;
@@ -60,7 +60,7 @@ void max_pool3d_forward(const MaxPool3dGeometry& g, const T* x, T* y, int64_t* a
 template <typename T>
 void max_pool3d_backward(const MaxPool3dGeometry& g, const T* gy, const int64_t* argmax, T* gx) {
   const int64_t IS = g.in_spatial(), OS = g.out_spatial();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (g.batch * g.channels * IS > (1 << 16))
   for (int64_t plane = 0; plane < g.batch * g.channels; ++plane) {
     T* dst = gx + plane * IS;
     std::fill(dst, dst + IS, T(0));

@@ -89,7 +89,8 @@ TEST(Conv3d, IdentityKernelCopiesInput) {
 }
 
 TEST(Conv3d, ResultsIdenticalForAnyThreadCount) {
-  // 20^3 with 8 channels spans many im2col tiles and grad-weight chunks: 1 and 2 threads must agree bit for bit.
+  // 20^3 with 8 channels spans many tiles and grad-weight chunks: 1 and 2 threads must agree bit for bit, on the
+  // stride-1 (implicit GEMM) and the stride-2 (im2col / gather) paths.
   std::mt19937 rng(3);
   std::normal_distribution<float> nd;
   auto rnd = [&](sfa::Shape s) {
@@ -97,20 +98,24 @@ TEST(Conv3d, ResultsIdenticalForAnyThreadCount) {
     for (auto& e : v) e = nd(rng);
     return Tensor::from_vector(v, s);
   };
-  const Tensor x0 = rnd({2, 8, 20, 20, 20}), w0 = rnd({8, 8, 3, 3, 3}), b0 = rnd({8}), gy = rnd({2, 8, 20, 20, 20});
-  auto run = [&](int threads) {
-    omp_set_num_threads(threads);
-    Tensor x = x0.clone().detach().set_requires_grad(true), w = w0.clone().detach().set_requires_grad(true);
-    Tensor b = b0.clone().detach().set_requires_grad(true);
-    Tensor y = sfa::nn::conv3d(x, w, b, 1, 1);
-    y.backward(gy);
-    return std::vector<std::vector<float>>{y.to_vector<float>(), x.grad().to_vector<float>(),
-                                           w.grad().to_vector<float>(), b.grad().to_vector<float>()};
-  };
-  const int keep = omp_get_max_threads();
-  const auto one = run(1), two = run(2);
-  omp_set_num_threads(keep);
-  for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i], two[i]) << "output " << i;
+  const Tensor x0 = rnd({2, 8, 20, 20, 20}), w0 = rnd({8, 8, 3, 3, 3}), b0 = rnd({8});
+  for (int64_t stride : {1, 2}) {
+    const int64_t out = stride == 1 ? 20 : 10;
+    const Tensor gy = rnd({2, 8, out, out, out});
+    auto run = [&](int threads) {
+      omp_set_num_threads(threads);
+      Tensor x = x0.clone().detach().set_requires_grad(true), w = w0.clone().detach().set_requires_grad(true);
+      Tensor b = b0.clone().detach().set_requires_grad(true);
+      Tensor y = sfa::nn::conv3d(x, w, b, stride, 1);
+      y.backward(gy);
+      return std::vector<std::vector<float>>{y.to_vector<float>(), x.grad().to_vector<float>(),
+                                             w.grad().to_vector<float>(), b.grad().to_vector<float>()};
+    };
+    const int keep = omp_get_max_threads();
+    const auto one = run(1), two = run(2);
+    omp_set_num_threads(keep);
+    for (size_t i = 0; i < one.size(); ++i) EXPECT_EQ(one[i], two[i]) << "stride " << stride << " output " << i;
+  }
 }
 
 TEST(Conv3d, BadChannelCountNamesLayerAndShapes) {

@@ -1,14 +1,17 @@
 // Observation throughput: per step, jittered K-camera rig -> pose the object -> rasterise K views -> fuse ->
 // voxel downsample -> PCL normals -> FPS to 2048 -> sparse voxels V_t. Prints two lines
-//   BENCH observe views=4 res=256 steps_per_s=<..> mode=sequential|concurrent workers=<..> render_ms=<..>
-//   fuse_ms=.. downsample_ms=.. normals_ms=.. fps_ms=.. voxel_ms=.. points=<dense cloud> voxels=.. triangles=..
-// (per-stage times are means per step; in concurrent mode each worker runs whole observations single-threaded,
-// so its stage times are single-thread times). The object is a built-in 3-part cabinet (hollow carcass, drawer, door:
+//   BENCH observe views=4 res=256 steps_per_s=<..> mode=sequential|concurrent workers=<..> cpu_ms_per_step=<..>
+//     render_ms=.. fuse_ms=.. downsample_ms=.. normals_ms=.. fps_ms=.. voxel_ms=.. points=<dense cloud> ...
+// and a BENCH observe_fps line (PCL's FPS vs ours on the same cloud). Per-stage times are wall-clock means per
+// step; in concurrent mode each worker runs whole observations single-threaded. cpu_ms_per_step is process CPU
+// time, the steadier figure when other processes share the cores. The object is a built-in 3-part cabinet (hollow carcass, drawer, door:
 // one prismatic and one revolute joint) unless --object DIR names a PartNet-Mobility-layout folder.
 //   bench_observe [--views 4] [--res 256] [--steps 60] [--voxels 48] [--object DIR]
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -17,6 +20,7 @@
 
 #include "datagen/objects/kinematics.h"
 #include "datagen/objects/load_object.h"
+#include "datagen/observe/farthest_point_sampling.h"
 #include "datagen/observe/observation.h"
 #include "datagen/observe/voxelize.h"
 #include "datagen/render/camera_rig.h"
@@ -86,6 +90,12 @@ ArticulatedObject three_part_cabinet() {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+// Process CPU time (all threads): the steadier figure when other processes share the cores.
+double process_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 struct StepTimes {
   double render_ms = 0, fuse_ms = 0, downsample_ms = 0, normals_ms = 0, fps_ms = 0, voxel_ms = 0;
@@ -127,13 +137,13 @@ StepTimes observe_step(const ArticulatedObject& obj, const CameraRigConfig& rig,
   return out;
 }
 
-void print(const char* mode, int views, int res, int steps, double wall_ms, const StepTimes& sum, int workers,
-           const std::string& object) {
+void print(const char* mode, int views, int res, int steps, double wall_ms, double cpu_ms, const StepTimes& sum,
+           int workers, const std::string& object) {
   std::printf(
-      "BENCH observe views=%d res=%d steps_per_s=%.1f mode=%s workers=%d render_ms=%.2f fuse_ms=%.2f "
-      "downsample_ms=%.2f normals_ms=%.2f fps_ms=%.2f voxel_ms=%.2f points=%zu voxels=%zu triangles=%zu "
-      "object=%s\n",
-      views, res, 1000.0 * steps / wall_ms, mode, workers, sum.render_ms / steps, sum.fuse_ms / steps,
+      "BENCH observe views=%d res=%d steps_per_s=%.1f mode=%s workers=%d cpu_ms_per_step=%.1f render_ms=%.2f "
+      "fuse_ms=%.2f downsample_ms=%.2f normals_ms=%.2f fps_ms=%.2f voxel_ms=%.2f points=%zu voxels=%zu "
+      "triangles=%zu object=%s\n",
+      views, res, 1000.0 * steps / wall_ms, mode, workers, cpu_ms / steps, sum.render_ms / steps, sum.fuse_ms / steps,
       sum.downsample_ms / steps, sum.normals_ms / steps, sum.fps_ms / steps, sum.voxel_ms / steps,
       sum.points / steps, sum.voxels / steps, sum.triangles, object.c_str());
 }
@@ -168,19 +178,39 @@ int main(int argc, char** argv) try {
   // sequential: one observation at a time, the stages use the OpenMP threads inside (views, normals).
   StepTimes sum;
   auto t = Clock::now();
+  double cpu = process_cpu_ms();
   for (int s = 0; s < steps; ++s) sum.add(observe_step(obj, rig, config, grid, s));
-  print("sequential", views, res, steps, ms_since(t), sum, 1, name);
+  print("sequential", views, res, steps, ms_since(t), process_cpu_ms() - cpu, sum, 1, name);
 
   // concurrent: one observation per thread (how datagen runs episodes); nested regions run single-threaded.
   const int workers = omp_get_max_threads();
   std::vector<StepTimes> per_step(steps);
   t = Clock::now();
+  cpu = process_cpu_ms();
 #pragma omp parallel for schedule(dynamic, 1)
   for (int s = 0; s < steps; ++s) per_step[s] = observe_step(obj, rig, config, grid, s);
   const double wall = ms_since(t);
+  cpu = process_cpu_ms() - cpu;
   StepTimes concurrent;
   for (const auto& st : per_step) concurrent.add(st);
-  print("concurrent", views, res, steps, wall, concurrent, workers, name);
+  print("concurrent", views, res, steps, wall, cpu, concurrent, workers, name);
+
+  // Why the observation uses its own FPS: both implementations on the same dense cloud (they pick the same points).
+  const std::vector<Camera> cameras = make_camera_rig(rig, 0);
+  const Observation obs = make_observation(render_views(posed_soup(obj, rest_state(obj)), cameras), cameras, config, 0);
+  double pcl_ms = 1e30, fast_ms = 1e30;
+  bool same = true;
+  for (int r = 0; r < 5; ++r) {
+    auto t0 = Clock::now();
+    const std::vector<int> a = farthest_point_sampling(obs.dense.xyz, config.num_points, r);
+    pcl_ms = std::min(pcl_ms, ms_since(t0));
+    t0 = Clock::now();
+    const std::vector<int> b = farthest_point_sampling_fast(obs.dense.xyz, config.num_points, r);
+    fast_ms = std::min(fast_ms, ms_since(t0));
+    same = same && a == b;
+  }
+  std::printf("BENCH observe_fps points=%zu n=%d pcl_ms=%.2f fast_ms=%.2f speedup=%.1f same_indices=%s\n",
+              obs.dense.size(), config.num_points, pcl_ms, fast_ms, pcl_ms / fast_ms, same ? "yes" : "no");
   return 0;
 } catch (const std::exception& e) {
   std::fprintf(stderr, "bench_observe: error: %s\n", e.what());

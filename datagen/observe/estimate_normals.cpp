@@ -32,7 +32,8 @@ void estimate_normals(LabeledCloud& cloud, const std::vector<Camera>& cameras, c
 
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> estimator(static_cast<unsigned>(omp_get_max_threads()));
   estimator.setInputCloud(points);
-  estimator.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  // Unsorted kNN results: the covariance does not depend on neighbour order, and sorting costs time.
+  estimator.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>(/*sorted=*/false));
   estimator.setKSearch(std::min<int>(config.neighbours, static_cast<int>(cloud.size())));
   pcl::PointCloud<pcl::Normal> normals;
   estimator.compute(normals);

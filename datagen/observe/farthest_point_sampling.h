@@ -1,4 +1,7 @@
-// Farthest point sampling with PCL (pcl::FarthestPointSampling): a fixed-size, evenly spread subset.
+// Farthest point sampling: a fixed-size, evenly spread subset, in two implementations that pick the same points:
+// PCL's pcl::FarthestPointSampling (the reference) and a vectorised one over squared distances that is about
+// 5x faster on the ~10k-point clouds of an observation (bench_observe prints both times). The observation
+// uses the fast one by default (ObservationConfig::fps); tests check the two agree.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -13,5 +16,13 @@ namespace sfa::datagen {
 // list is filled up by cycling through them again (index i -> i % size), so the output always has `count`
 // entries. Throws std::invalid_argument on an empty / non-finite cloud or count <= 0.
 std::vector<int> farthest_point_sampling(const std::vector<Eigen::Vector3f>& xyz, int count, uint32_t seed);
+
+// Same contract and, for clouds without exact distance ties, the same indices as farthest_point_sampling: the
+// same first point (std::mt19937(seed) and std::uniform_int_distribution, as PCL draws it), then each time the
+// point with the largest distance to the picked set, the lowest index on ties. Squared distances decide, PCL
+// compares their square roots: equal up to float ties.
+std::vector<int> farthest_point_sampling_fast(const std::vector<Eigen::Vector3f>& xyz, int count, uint32_t seed);
+
+enum class FpsBackend { Fast, Pcl };
 
 }  // namespace sfa::datagen

@@ -31,7 +31,8 @@ Observation make_observation(const std::vector<RenderedView>& views, const std::
   local.normals_ms = ms_since(t);
 
   t = Clock::now();
-  obs.sampled = farthest_point_sampling(obs.dense.xyz, config.num_points, seed);
+  obs.sampled = config.fps == FpsBackend::Pcl ? farthest_point_sampling(obs.dense.xyz, config.num_points, seed)
+                                              : farthest_point_sampling_fast(obs.dense.xyz, config.num_points, seed);
   local.fps_ms = ms_since(t);
 
   obs.num_points = config.num_points;

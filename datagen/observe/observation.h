@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "datagen/observe/estimate_normals.h"
+#include "datagen/observe/farthest_point_sampling.h"
 #include "datagen/observe/labeled_cloud.h"
 #include "datagen/observe/voxel_downsample.h"
 #include "datagen/observe/voxelize.h"
@@ -18,6 +19,7 @@ inline constexpr int kPointChannels = 9;  // xyz, normal, rgb
 
 struct ObservationConfig {
   int num_points = 2048;
+  FpsBackend fps = FpsBackend::Fast;  // Pcl: pcl::FarthestPointSampling, same points, slower
   DownsampleConfig downsample;
   NormalConfig normals;
 };

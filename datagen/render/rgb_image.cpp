@@ -1,5 +1,6 @@
-// The one translation unit that compiles stb_image_write's implementation.
+// The translation unit of the datagen libraries that compiles stb_image_write (static, so no symbol clash).
 #define STB_IMAGE_WRITE_IMPLEMENTATION
+#define STB_IMAGE_WRITE_STATIC  // private to this file: other modules may compile their own copy
 #include <stb_image_write.h>
 
 #include "datagen/render/rgb_image.h"

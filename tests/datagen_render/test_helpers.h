@@ -36,3 +36,36 @@ inline float box_surface_distance(const Eigen::Vector3f& p, const Eigen::Vector3
 }
 
 }  // namespace sfa::testing
+
+namespace sfa::testing {
+
+// A box [-0.6,0.6]^2 x [-0.6,0.4] and a lid slab hinged along its -X edge (axis -Y, so positive q lifts the
+// lid), limits [0, pi/2]. A fixed `base` root link without geometry
+// sits above the box link, as in PartNet-Mobility files.
+inline datagen::ArticulatedObject box_with_lid() {
+  datagen::ArticulatedObject obj;
+  obj.id = "box_with_lid";
+  obj.links.resize(3);
+  obj.links[0].name = "base";
+  obj.links[1].name = "box";
+  obj.links[1].visual = box_mesh({-0.6f, -0.6f, -0.6f}, {0.6f, 0.6f, 0.4f}, {0.3f, 0.5f, 0.8f});
+  obj.links[2].name = "lid";
+  obj.links[2].visual = box_mesh({0.0f, -0.6f, 0.0f}, {1.2f, 0.6f, 0.1f}, {0.9f, 0.6f, 0.1f});
+  datagen::Joint fixed;
+  fixed.parent_link = 0;
+  fixed.child_link = 1;
+  datagen::Joint hinge;
+  hinge.type = datagen::JointType::Revolute;
+  hinge.parent_link = 1;
+  hinge.child_link = 2;
+  hinge.origin.translation() = Eigen::Vector3d(-0.6, 0.0, 0.4);
+  hinge.axis = -Eigen::Vector3d::UnitY();
+  hinge.lower = 0.0;
+  hinge.upper = M_PI / 2;
+  obj.joints = {fixed, hinge};
+  obj.links[1].parent_joint = 0;
+  obj.links[2].parent_joint = 1;
+  return obj;
+}
+
+}  // namespace sfa::testing

@@ -166,6 +166,21 @@ TEST(FarthestPointSampling, DistinctDeterministicAndSpread) {
   EXPECT_THROW(farthest_point_sampling({}, 4, 1), std::invalid_argument);
 }
 
+TEST(FarthestPointSampling, FastImplementationPicksWhatPclPicks) {
+  CubeScene scene;
+  const LabeledCloud cloud = voxel_downsample(fuse_views(scene.views, scene.cameras), {0.02f, 10000});
+  for (uint32_t seed : {0u, 17u}) {
+    const std::vector<int> pcl = farthest_point_sampling(cloud.xyz, 2048, seed);
+    const std::vector<int> fast = farthest_point_sampling_fast(cloud.xyz, 2048, seed);
+    ASSERT_EQ(fast.size(), 2048u);
+    // A float tie between two candidate distances may be resolved differently (PCL compares square roots);
+    // on this cloud there is none, so the sequences agree entirely.
+    EXPECT_EQ(fast, pcl) << "seed " << seed;
+  }
+  EXPECT_EQ(farthest_point_sampling_fast({{0, 0, 0}, {1, 0, 0}}, 3, 1), (std::vector<int>{0, 1, 0}));
+  EXPECT_THROW(farthest_point_sampling_fast({{0, 0, NAN}}, 1, 1), std::invalid_argument);
+}
+
 TEST(Voxelize, HandMadeCloudGivesHandComputedVoxels) {
   // Grid [-1.5, 1.5]^3 at v = 3: unit voxels, voxel i covers [-1.5 + i, -0.5 + i).
   VoxelGridSpec grid;

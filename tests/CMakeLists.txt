@@ -31,6 +31,8 @@ foreach(dir ${suite_dirs})
     set(libs sfa_datagen_${part})
     if(part STREQUAL "render")  # the render suite also covers observe/
       list(APPEND libs sfa_datagen_observe)
+    elseif(part STREQUAL "sim")  # pushes procedural objects too
+      list(APPEND libs sfa_datagen_procedural)
     endif()
     list(APPEND libs sfa_datagen_objects)
   else()

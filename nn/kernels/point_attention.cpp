@@ -1,4 +1,5 @@
 #include "nn/kernels/point_attention.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +11,7 @@ template <typename T>
 void attention_aggregate_forward(const T* value, const T* pos, const T* logits, const int64_t* idx, int64_t n,
                                  int64_t k, int64_t C, int64_t Cw, T* out, T* attention) {
   const int64_t s = C / Cw;
-#pragma omp parallel
+#pragma omp parallel if (n * k * C >= kParallelWork)
   {
     std::vector<T> mx(Cw), sum(Cw);
 #pragma omp for schedule(static)
@@ -52,7 +53,7 @@ void attention_aggregate_backward(const T* grad_out, const T* value, const T* po
                                   const int64_t* idx, const ReverseIndex& rev, int64_t n, int64_t k, int64_t C,
                                   int64_t Cw, int64_t m, T* grad_value, T* grad_pos, T* grad_logits) {
   const int64_t s = C / Cw;
-#pragma omp parallel
+#pragma omp parallel if (n * k * C >= kParallelWork)
   {
     std::vector<T> ga(k * Cw), dot(Cw);
 #pragma omp for schedule(static)

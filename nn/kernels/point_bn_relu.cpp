@@ -1,4 +1,5 @@
 #include "nn/kernels/point_bn_relu.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 #include <vector>
@@ -14,7 +15,7 @@ template <typename T, typename F>
 std::vector<double> block_sums(int64_t N, int64_t C, int per_channel, F f) {
   const int64_t blocks = (N + kRowBlock - 1) / kRowBlock, width = per_channel * C;
   std::vector<double> part(blocks * width, 0.0);
-#pragma omp parallel
+#pragma omp parallel if (N * width >= kParallelWork)
   {
     std::vector<T> acc(width);
 #pragma omp for schedule(static)
@@ -63,7 +64,7 @@ void row_bn_apply(const T* x, int64_t N, int64_t C, const T* mean, const T* invs
   }
   const T* sc = scale.data();
   const T* sh = shift.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N * C >= kParallelWork)
   for (int64_t r = 0; r < N; ++r) {
     const T* xr = x + r * C;
     T* yr = y + r * C;
@@ -101,7 +102,7 @@ void row_bn_backward(const T* x, const T* y, const T* gy, int64_t N, int64_t C, 
     mg[c] = batch_stats ? T(s[c] / double(N)) : T(0);
     mgx[c] = batch_stats ? T(s[C + c] / double(N)) : T(0);
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N * C >= kParallelWork)
   for (int64_t r = 0; r < N; ++r)
     for (int64_t c = 0; c < C; ++c) {
       const int64_t e = r * C + c;

@@ -1,4 +1,5 @@
 #include "nn/kernels/point_group.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 #include <stdexcept>
@@ -26,13 +27,13 @@ ReverseIndex build_reverse_index(const int64_t* idx, int64_t n, int64_t k, int64
 
 template <typename T>
 void group_forward(const T* src, int64_t C, const int64_t* idx, int64_t n, int64_t k, T* out) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
   for (int64_t p = 0; p < n * k; ++p) std::copy_n(src + idx[p] * C, C, out + p * C);
 }
 
 template <typename T>
 void group_backward(const T* grad_out, int64_t C, const ReverseIndex& rev, int64_t m, T* grad_src) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (int64_t(rev.entries.size()) * C >= kParallelWork)
   for (int64_t r = 0; r < m; ++r) {
     T* g = grad_src + r * C;
     std::fill_n(g, C, T(0));
@@ -56,7 +57,7 @@ void relative_xyz_forward(const T* xyz, const T* centre, const int64_t* idx, int
 template <typename T>
 void grouped_subtract_forward(const T* key, const T* query, const T* pos, int64_t C, const int64_t* idx,
                               int64_t n, int64_t k, T* out) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
   for (int64_t i = 0; i < n; ++i) {
     const T* q = query + i * C;
     for (int64_t j = 0; j < k; ++j) {
@@ -78,7 +79,7 @@ void grouped_subtract_backward(const T* grad_out, int64_t C, const ReverseIndex&
                                int64_t m, T* grad_key, T* grad_query) {
   if (grad_key) group_backward(grad_out, C, rev, m, grad_key);
   if (grad_query) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
     for (int64_t i = 0; i < n; ++i) {
       T* g = grad_query + i * C;
       std::fill_n(g, C, T(0));
@@ -92,7 +93,7 @@ void grouped_subtract_backward(const T* grad_out, int64_t C, const ReverseIndex&
 
 template <typename T>
 void neighbour_max_forward(const T* x, int64_t n, int64_t k, int64_t C, T* out, int32_t* argmax) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
   for (int64_t i = 0; i < n; ++i) {
     T* o = out + i * C;
     int32_t* a = argmax + i * C;
@@ -111,7 +112,7 @@ void neighbour_max_forward(const T* x, int64_t n, int64_t k, int64_t C, T* out, 
 
 template <typename T>
 void neighbour_max_backward(const T* grad_out, const int32_t* argmax, int64_t n, int64_t k, int64_t C, T* grad_x) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
   for (int64_t i = 0; i < n; ++i) {
     std::fill_n(grad_x + i * k * C, k * C, T(0));
     for (int64_t c = 0; c < C; ++c) grad_x[(i * k + argmax[i * C + c]) * C + c] = grad_out[i * C + c];

@@ -1,4 +1,5 @@
 #include "nn/kernels/point_interp.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 
@@ -19,7 +20,7 @@ void interpolation_weights(const T* dist, int64_t n, int64_t k, T* weight) {
 template <typename T>
 void interpolate_forward(const T* feat, int64_t C, const int64_t* idx, const T* weight, int64_t n, int64_t k,
                          T* out) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n * k * C >= kParallelWork)
   for (int64_t i = 0; i < n; ++i) {
     T* o = out + i * C;
     std::fill_n(o, C, T(0));
@@ -34,7 +35,7 @@ void interpolate_forward(const T* feat, int64_t C, const int64_t* idx, const T* 
 template <typename T>
 void interpolate_backward(const T* grad_out, int64_t C, const T* weight, const ReverseIndex& rev, int64_t k,
                           int64_t m, T* grad_feat) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (int64_t(rev.entries.size()) * C >= kParallelWork)
   for (int64_t r = 0; r < m; ++r) {
     T* g = grad_feat + r * C;
     std::fill_n(g, C, T(0));

@@ -1,4 +1,5 @@
 #include "nn/kernels/point_knn.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +23,7 @@ void knn_query(const T* ref, int64_t n_ref, const T* query, int64_t n_query, int
     zs[r] = ref[3 * r + 2];
   }
   constexpr int64_t kBlock = 256;
-#pragma omp parallel
+#pragma omp parallel if (n_query * n_ref >= kParallelWork)
   {
     std::vector<T> d2(kBlock), best_d(k);
     std::vector<int64_t> best_i(k);

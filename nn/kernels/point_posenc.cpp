@@ -1,4 +1,5 @@
 #include "nn/kernels/point_posenc.h"
+#include "nn/kernels/point_parallel.h"
 
 #include <algorithm>
 #include <vector>
@@ -13,7 +14,7 @@ void narrow_linear_forward(const T* x, int64_t N, int64_t in, const T* W, const 
   for (int64_t c = 0; c < C; ++c)
     for (int64_t i = 0; i < in; ++i) wt[i * C + c] = W[c * in + i];
   const T* w = wt.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (N * C >= kParallelWork)
   for (int64_t r = 0; r < N; ++r) {
     T* yr = y + r * C;
     const T* xr = x + r * in;
@@ -33,7 +34,7 @@ void narrow_linear_backward(const T* x, const T* gy, int64_t N, int64_t in, cons
   const int64_t blocks = (N + kRowBlock - 1) / kRowBlock;
   const int64_t per = C * (in + 1);  // per block: gW^T [in, C] then gbias [C]
   std::vector<double> part(blocks * per, 0.0);
-#pragma omp parallel
+#pragma omp parallel if (N * C >= kParallelWork)
   {
     std::vector<T> acc(per);
 #pragma omp for schedule(static)

@@ -64,6 +64,28 @@ TEST(MaxPool3d, OverlappingWindowsMatchTorch) {
            [](const std::vector<Tensor>& in) { return sfa::nn::max_pool3d(in[0], 3, 2, "MaxPool3d"); });
 }
 
+// Finite differences only (double), for geometries without a PyTorch case: padding > k - 1 takes the gather
+// path for the input gradient; batch 2 with stride 2; a transposed conv with padding.
+Tensor random_double(sfa::Shape s, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> nd;
+  std::vector<double> v(sfa::numel_of(s));
+  for (auto& e : v) e = nd(rng);
+  return Tensor::from_vector(v, s);
+}
+
+TEST(Conv3d, FiniteDifferencesOnOtherGeometries) {
+  using sfa::testing::check_finite_differences;
+  check_finite_differences(conv(1, 1), {random_double({1, 2, 3, 2, 3}, 1), random_double({3, 2, 1, 1, 1}, 2),
+                                        random_double({3}, 3)}, {}, {}, Tensor(), "k1 p1");
+  check_finite_differences(conv(1, 2), {random_double({1, 1, 3, 3, 2}, 4), random_double({2, 1, 3, 3, 3}, 5),
+                                        random_double({2}, 6)}, {}, {}, Tensor(), "k3 p2");
+  check_finite_differences(conv(2, 1), {random_double({2, 2, 4, 3, 5}, 7), random_double({2, 2, 3, 3, 3}, 8),
+                                        random_double({2}, 9)}, {}, {}, Tensor(), "k3 s2 p1 batch 2");
+  check_finite_differences(conv_t(2, 1, 0), {random_double({2, 2, 2, 3, 2}, 10), random_double({2, 3, 3, 3, 3}, 11),
+                                             random_double({3}, 12)}, {}, {}, Tensor(), "transposed k3 s2 p1");
+}
+
 TEST(MaxPool3d, HandComputedWindow) {
   // One 2x2x2 window holding 0..7 with the maximum 7 at the last voxel: output 7, gradient only there.
   std::vector<float> v{3, 1, 4, 0, 5, 2, 6, 7};

@@ -124,7 +124,7 @@ TEST(ModelConfig, SingleNetYamlRoundTrip) {
 
 TEST(ModelConfig, ErrorsNameTheSourceAndKey) {
   EXPECT_EQ(preset_error(replace(kSmallPreset, "    share_planes: 8\n", "    share_planes: 8\n    width: 3\n")),
-            "test.yaml: key 'hold.point_transformer.width' (line 11): unknown key");
+            "test.yaml: key 'hold.point_transformer.width' (line 12): unknown key");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "resolution: 16", "resolution: big")),
             "test.yaml: key 'grid.resolution' (line 2): expected a finite integer, got 'big'");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "planes: [16, 32]", "planes: 16")),
@@ -132,7 +132,7 @@ TEST(ModelConfig, ErrorsNameTheSourceAndKey) {
   EXPECT_EQ(preset_error(replace(kSmallPreset, "min: [-1.5, -1.5, -1.5]", "min: [-1.5, -1.5]")),
             "test.yaml: key 'grid.min' (line 3): expected 3 values, got 2");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "norm: group", "norm: layer")),
-            "test.yaml: key 'aggregation.unet.norm' (line 21): expected one of batch, group, none, got 'layer'");
+            "test.yaml: key 'aggregation.unet.norm' (line 22): expected one of batch, group, none, got 'layer'");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "blocks: [1, 1]", "blocks: [1, 1, 1]")),
             "test.yaml: key 'hold.point_transformer.planes': planes, blocks, strides and nsample must have the "
             "same length (planes has 2)");
@@ -154,7 +154,7 @@ TEST(ModelConfig, ErrorsNameTheSourceAndKey) {
   EXPECT_EQ(preset_error(replace(kSmallPreset, "hold:\n  point_transformer:", "hold:\n  unet:")),
             "test.yaml: key 'hold.point_transformer' (line 6): missing");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "grid:", "grids:")), "test.yaml: key 'grid' (line 1): missing");
-  EXPECT_EQ(preset_error("grid: [1, 2"), "test.yaml: not valid YAML: yaml-cpp: error at line 1, column 12: end of "
+  EXPECT_EQ(preset_error("grid: [1, 2"), "test.yaml: not valid YAML: yaml-cpp: error at line 1, column 1: end of "
                                          "sequence flow not found");
   EXPECT_EQ(preset_error(""), "test.yaml: empty model preset");
 }

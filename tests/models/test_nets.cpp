@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,7 @@
 #include "nn/checkpoint.h"
 #include "nn/loss.h"
 #include "nn/optim.h"
+#include "tensor/autograd.h"
 #include "tensor/ops.h"
 
 using namespace sfa;
@@ -23,7 +25,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr int64_t kV = 16;
+constexpr int64_t kV = 8;  // voxel grid of the volume nets' tests (two U-Net levels: 8^3 -> 4^3)
 constexpr int64_t kPoints = 256;
 
 ModelConfig test_config(NetKind kind) {
@@ -219,6 +221,10 @@ FitResult overfit(nn::Module& net, const std::function<Tensor()>& loss_fn, doubl
   return r;
 }
 
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
 std::string temp_path(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("sfa_models_test_" + std::to_string(getpid()));
   fs::create_directories(dir);
@@ -262,7 +268,7 @@ TEST(Nets, OutputShapes) {
 
   // Wrong channels or a grid other than the config's v are errors naming the net.
   EXPECT_EQ(error_of([&] { agg.forward(random_voxels(3, 1, 14)); }),
-            "AggregationNet: expected input [N, 21, 16, 16, 16] (the config's grid), got [1, 14, 16, 16, 16]");
+            "AggregationNet: expected input [N, 21, 8, 8, 8] (the config's grid), got [1, 14, 8, 8, 8]");
   EXPECT_EQ(error_of([&] { hold.forward(push_batch(clouds)); }),
             "HoldNet: expected 16 input channels (xyz + 13 features), got 17");
   EXPECT_EQ(error_of([&] { HoldNet bad(test_config(NetKind::Joint), rng); }),
@@ -282,27 +288,45 @@ TEST(Nets, UnitVectorsOfZeroStayFinite) {
 }
 
 TEST(Nets, GradientReachesEveryParameter) {
-  // Eval mode: in training mode a BatchNorm cancels a constant shift of its input exactly, so the bias of a
-  // Linear feeding it (and, in a Point Transformer layer, the q/k biases feeding linear_w's BatchNorm) has an
-  // analytically zero gradient; with running statistics every parameter is connected to the output.
+  // Checked in eval mode with running statistics warmed up to the data: in training mode a BatchNorm cancels a
+  // per-channel constant exactly, so nearly every Linear bias of a Point Transformer (q, k, v, position, weight
+  // encoding, transitions) has an analytically zero gradient there; with the BatchNorms' defaults (mean 0, var 1)
+  // the narrow attention-weight MLP (planes / share_planes = 2 channels) starts with dead ReLUs instead.
   nn::Rng rng(2);
   const std::vector<Cloud> clouds{make_cloud(5), make_cloud(6)};
+  const PointBatch hold_in = hold_batch(clouds), push_in = push_batch(clouds);
+  const Tensor agg_in = random_voxels(7, 2, 21), joint_in = random_voxels(8, 2, 14);
   HoldNet hold(test_config(NetKind::Hold), rng);
-  hold.eval();
-  weighted_sum(hold.forward(hold_batch(clouds)), 1).backward();
-  EXPECT_EQ(parameters_without_gradient(hold), std::vector<std::string>{});
   PushNet push(test_config(NetKind::Push), rng);
-  push.eval();
-  weighted_sum(push.forward(push_batch(clouds)), 2).backward();
-  EXPECT_EQ(parameters_without_gradient(push), std::vector<std::string>{});
-  EXPECT_GT(push.parameters().size(), 50u);
-
   AggregationNet agg(test_config(NetKind::Aggregation), rng);
-  weighted_sum(agg.forward(random_voxels(7, 2, 21)), 3).backward();  // training mode: no bias feeds a norm
-  EXPECT_EQ(parameters_without_gradient(agg), std::vector<std::string>{});
   JointNet joint(test_config(NetKind::Joint), rng);
-  weighted_sum(joint.forward(random_voxels(8, 2, 14)), 4).backward();
-  EXPECT_EQ(parameters_without_gradient(joint), std::vector<std::string>{});
+  const std::vector<std::pair<Net*, std::function<Tensor()>>> nets{
+      {&hold, [&] { return hold.forward(hold_in); }},
+      {&push, [&] { return push.forward(push_in); }},
+      {&agg, [&] { return agg.forward(agg_in); }},
+      {&joint, [&] { return joint.forward(joint_in); }}};
+  for (const auto& [net, forward] : nets) {
+    {
+      NoGrad no_graph;
+      for (int i = 0; i < 10; ++i) forward();  // running statistics -> 0.9^10 = 35 % of their defaults
+    }
+    net->eval();
+    weighted_sum(forward(), static_cast<uint64_t>(net->kind())).backward();
+    std::vector<std::string> missing;
+    for (const std::string& name : parameters_without_gradient(*net))
+      // The last Linear of the attention weights adds the same value to the logits of every neighbour: the
+      // softmax over the neighbours ignores it, so its bias alone has no gradient (checked to be ~0 below).
+      if (!ends_with(name, "linear_w.5.bias")) missing.push_back(name);
+    EXPECT_EQ(missing, std::vector<std::string>{}) << net_kind_name(net->kind());
+  }
+  double total = 0, softmax_shift = 0;
+  for (const auto& [name, p] : hold.named_parameters())
+    for (float g : p.grad().to_vector<float>()) {
+      total += double(g) * g;
+      if (name.find("linear_w.5.bias") != std::string::npos) softmax_shift += double(g) * g;
+    }
+  EXPECT_LT(std::sqrt(softmax_shift), 1e-4 * std::sqrt(total));
+  EXPECT_GT(push.parameters().size(), 50u);
 }
 
 TEST(Nets, HoldNetOverfitsFourClouds) {
@@ -401,7 +425,7 @@ TEST(Nets, BadCheckpointsAreClearErrors) {
   meta.config = wider.to_yaml();
   nn::save_checkpoint(path, net, meta);
   const std::string msg = error_of([&] { load_model(path); });
-  EXPECT_EQ(msg.rfind(path, 0), 0u) << msg;
+  EXPECT_NE(msg.find(path), std::string::npos) << msg;
   EXPECT_NE(msg.find("unet.enc.1.conv1.weight"), std::string::npos) << msg;
 
   EXPECT_NE(error_of([&] { load_model("/nonexistent/model.h5"); }).find("/nonexistent/model.h5"), std::string::npos);

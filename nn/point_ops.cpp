@@ -7,6 +7,7 @@
 
 #include "nn/kernels/point_attention.h"
 #include "nn/kernels/point_bn_relu.h"
+#include "nn/kernels/point_bn_relu_linear.h"
 #include "nn/kernels/point_posenc.h"
 #include "nn/kernels/point_interp.h"
 #include "nn/kernels/point_knn.h"
@@ -300,8 +301,11 @@ Tensor neighbour_max(const Tensor& x) {
 
 // --- normalisation ------------------------------------------------------------------------------------------
 
-Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
-  const char* op = "batch_norm_relu";
+namespace {
+
+// The statistics a BatchNorm1d normalises rows x [N, C] with: batch mean / 1/sqrt(var + eps) in training (and
+// the running statistics updated in place, unbiased variance), the running ones in eval.
+void row_norm_statistics(const char* op, const Tensor& x, const BatchNorm1d& bn, Tensor& mean, Tensor& invstd) {
   check_features(op, "x", x, 2);
   const int64_t N = x.size(0), C = x.size(1);
   if (C != bn.num_features)
@@ -310,8 +314,8 @@ Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
   check_same_dtype(op, x, bn.weight);
   const bool training = bn.is_training();
   if (training && N < 2) fail(op, "training BatchNorm needs more than one row per channel, got " + x.str());
-  Tensor mean = Tensor::empty({C}, x.dtype()), invstd = Tensor::empty({C}, x.dtype());
-  Tensor out = Tensor::empty({N, C}, x.dtype());
+  mean = Tensor::empty({C}, x.dtype());
+  invstd = Tensor::empty({C}, x.dtype());
   dispatch_float(x.dtype(), op, [&](auto tag) {
     using T = decltype(tag);
     T* m = mean.data<T>();
@@ -334,6 +338,22 @@ Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
         is[c] = T(1.0 / std::sqrt(double(rv[c]) + bn.eps));
       }
     }
+  });
+}
+
+}  // namespace
+
+Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
+  const char* op = "batch_norm_relu";
+  Tensor mean, invstd;
+  row_norm_statistics(op, x, bn, mean, invstd);
+  const int64_t N = x.size(0), C = x.size(1);
+  const bool training = bn.is_training();
+  Tensor out = Tensor::empty({N, C}, x.dtype());
+  dispatch_float(x.dtype(), op, [&](auto tag) {
+    using T = decltype(tag);
+    const T* m = mean.data<T>();
+    const T* is = invstd.data<T>();
     kernels::row_bn_apply<T>(x.data<T>(), N, C, m, is, bn.weight.data<T>(), bn.bias.data<T>(), relu, out.data<T>());
   });
   if (!needs_graph({&x, &bn.weight, &bn.bias})) return out;
@@ -350,6 +370,48 @@ Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu) {
                                                    need_x ? gx.data<T>() : nullptr, gw.data<T>(), gb.data<T>());
                      });
                      return {gx, gw, gb};
+                   });
+}
+
+Tensor batch_norm_relu_linear(const Tensor& x, const BatchNorm1d& bn, const Linear& lin) {
+  const char* op = "batch_norm_relu_linear";
+  if (lin.in_features != bn.num_features)
+    fail(op, "Linear(" + std::to_string(lin.in_features) + " -> " + std::to_string(lin.out_features) +
+                 ") does not follow BatchNorm1d(" + std::to_string(bn.num_features) + ")");
+  Tensor mean, invstd;
+  row_norm_statistics(op, x, bn, mean, invstd);
+  check_same_dtype(op, x, lin.weight);
+  const int64_t N = x.size(0), C = x.size(1), M = lin.out_features;
+  const bool training = bn.is_training(), has_bias = lin.bias.defined();
+  Tensor out = Tensor::empty({N, M}, x.dtype());
+  dispatch_float(x.dtype(), op, [&](auto tag) {
+    using T = decltype(tag);
+    kernels::bn_relu_linear_forward<T>(x.data<T>(), N, C, mean.data<T>(), invstd.data<T>(), bn.weight.data<T>(),
+                                       bn.bias.data<T>(), lin.weight.data<T>(),
+                                       has_bias ? lin.bias.data<T>() : nullptr, M, out.data<T>());
+  });
+  std::vector<Tensor> inputs{x, bn.weight, bn.bias, lin.weight};
+  if (has_bias) inputs.push_back(lin.bias);
+  if (!needs_graph(inputs)) return out;
+  const Tensor xd = x.detach(), gamma = bn.weight.detach(), beta = bn.bias.detach(), wd = lin.weight.detach();
+  const bool need_x = x.requires_grad();
+  return record_op(op, out, inputs,
+                   [xd, gamma, beta, wd, mean, invstd, N, C, M, training, has_bias,
+                    need_x](const Tensor& g) -> std::vector<Tensor> {
+                     Tensor gx = need_x ? Tensor::empty({N, C}, g.dtype()) : Tensor();
+                     Tensor gg = Tensor::empty({C}, g.dtype()), gb = Tensor::empty({C}, g.dtype());
+                     Tensor gw = Tensor::empty({M, C}, g.dtype());
+                     Tensor gbias = has_bias ? Tensor::empty({M}, g.dtype()) : Tensor();
+                     dispatch_float(g.dtype(), "batch_norm_relu_linear backward", [&](auto tag) {
+                       using T = decltype(tag);
+                       kernels::bn_relu_linear_backward<T>(
+                           xd.data<T>(), g.data<T>(), N, C, mean.data<T>(), invstd.data<T>(), gamma.data<T>(),
+                           beta.data<T>(), wd.data<T>(), M, training, need_x ? gx.data<T>() : nullptr,
+                           gg.data<T>(), gb.data<T>(), gw.data<T>(), has_bias ? gbias.data<T>() : nullptr);
+                     });
+                     std::vector<Tensor> grads{gx, gg, gb, gw};
+                     if (has_bias) grads.push_back(gbias);
+                     return grads;
                    });
 }
 

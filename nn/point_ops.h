@@ -71,6 +71,11 @@ Tensor neighbour_max(const Tensor& x);
 // x, bn.weight and bn.bias. Throws on training with a single row (as PyTorch).
 Tensor batch_norm_relu(const Tensor& x, const BatchNorm1d& bn, bool relu = true);
 
+// lin(relu(bn(x))) over the rows of x [N, C] as ONE op (the weight encoding's BN -> ReLU -> Linear(C, C/s) on
+// the n * k relation rows) that never stores the [N, C] rectified rows; bn semantics as batch_norm_relu.
+// Differentiable w.r.t. x, bn.weight, bn.bias, lin.weight and lin.bias.
+Tensor batch_norm_relu_linear(const Tensor& x, const BatchNorm1d& bn, const Linear& lin);
+
 // lin(x) for a Linear with few inputs (in_features <= 8, e.g. the position encoding's Linear(3, C) over n * k rows)
 // as one direct op instead of a K = 3 GEMM plus a bias pass. x [N, in] -> [N, out]; differentiable w.r.t. x,
 // lin.weight and lin.bias.

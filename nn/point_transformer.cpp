@@ -60,7 +60,7 @@ Tensor PointTransformerLayer::forward(const Tensor& p, const Tensor& x, const Ne
   delta = reshape(delta, {n, k, planes});
   // attention logits gamma(k_j - q_i + delta), [n, k, C / s]
   Tensor w = rows(grouped_subtract(key, q, delta, nb));
-  w = linear_w2->forward(batch_norm_relu(w, *linear_w0));
+  w = batch_norm_relu_linear(w, *linear_w0, *linear_w2);  // [n * k, C] rectified rows never stored
   w = linear_w5->forward(batch_norm_relu(w, *linear_w3));
   w = reshape(w, {n, k, planes / share_planes});
   return attention_aggregate(value, delta, w, nb);

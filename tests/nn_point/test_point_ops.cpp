@@ -210,3 +210,40 @@ TEST(PointOps, NarrowLinearMatchesLinear) {
   Linear wide(9, 4, true, rng);
   EXPECT_THROW(narrow_linear(Tensor::zeros({2, 9}), wide), std::invalid_argument);
 }
+
+// BN -> ReLU -> Linear as one op against the composition batch_norm_relu then Linear::forward (double, 1e-12):
+// outputs, all five gradients and the running statistics, train and eval; and finite differences.
+TEST(PointOps, FusedBatchNormReluLinearMatchesComposition) {
+  for (bool training : {true, false}) {
+    SCOPED_TRACE(training ? "train" : "eval");
+    Rng rng(41);
+    BatchNorm1d bn_a(24), bn_b(24);
+    Linear lin_a(24, 3, true, rng);
+    Rng rng2(41);
+    Linear lin_b(24, 3, true, rng2);
+    for (Module* m : std::vector<Module*>{&bn_a, &bn_b, &lin_a, &lin_b}) sfa::testing::module_to_double(*m);
+    for (BatchNorm1d* bn : {&bn_a, &bn_b}) {
+      std::mt19937 r(42);
+      std::uniform_real_distribution<double> u(0.5, 1.5);
+      for (Tensor t : {bn->weight, bn->bias, bn->running_mean, bn->running_var})
+        for (int64_t c = 0; c < 24; ++c) t.data<double>()[c] = u(r) - (t.shares_storage_with(bn->bias) ? 1.0 : 0.0);
+      bn->train(training);
+    }
+    const Tensor x0 = random_tensor({1300, 24}, 43), R = random_tensor({1300, 3}, 44);
+    Tensor xa = x0.clone().detach().set_requires_grad(true), xb = x0.clone().detach().set_requires_grad(true);
+    const Tensor ya = batch_norm_relu_linear(xa, bn_a, lin_a);
+    const Tensor yb = lin_b.forward(batch_norm_relu(xb, bn_b));
+    EXPECT_LE(max_rel_error(ya, yb), 1e-12);
+    sum(mul(ya, R)).backward();
+    sum(mul(yb, R)).backward();
+    EXPECT_LE(max_rel_error(xa.grad(), xb.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(bn_a.weight.grad(), bn_b.weight.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(bn_a.bias.grad(), bn_b.bias.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(lin_a.weight.grad(), lin_b.weight.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(lin_a.bias.grad(), lin_b.bias.grad()), 1e-12);
+    EXPECT_LE(max_rel_error(bn_a.running_var, bn_b.running_var), 1e-15);
+    sfa::testing::check_finite_differences(
+        [&](const std::vector<Tensor>& x) { return batch_norm_relu_linear(x[0], bn_a, lin_a); },
+        {random_tensor({11, 24}, 45)}, {}, {}, Tensor(), "batch_norm_relu_linear");
+  }
+}

@@ -205,6 +205,8 @@ void ModelConfig::validate(const std::string& source) const {
   };
   if (grid.resolution < 1) bad("grid.resolution", "must be >= 1, got " + std::to_string(grid.resolution));
   if (!(grid.extent > 0) || !std::isfinite(grid.extent)) bad("grid.extent", "must be a positive number");
+  for (float m : grid.min)
+    if (!std::isfinite(m)) bad("grid.min", "must be three finite numbers");
   if (uses_point_backbone()) {
     const auto& p = point;
     const size_t L = p.planes.size();

@@ -430,3 +430,25 @@ TEST(Nets, BadCheckpointsAreClearErrors) {
 
   EXPECT_NE(error_of([&] { load_model("/nonexistent/model.h5"); }).find("/nonexistent/model.h5"), std::string::npos);
 }
+
+TEST(Nets, PresetNetsBuildWithTheExpectedSizes) {
+  const std::string dir = std::string(SFA_TEST_DATA) + "/../../configs/models/";
+  for (const char* preset : {"cpu-small", "paper"}) {
+    const ModelPreset p = load_model_preset(dir + preset + ".yaml");
+    nn::Rng rng(0);
+    const auto hold = build_model(p.hold, rng), push = build_model(p.push, rng);
+    const auto agg = build_model(p.aggregation, rng), joint = build_model(p.joint, rng);
+    // Push differs from hold by one input column of the first Linear (planes[0] weights) and two more head
+    // outputs (2 * planes[0] weights + 2 biases).
+    EXPECT_EQ(push->parameter_count() - hold->parameter_count(), 3 * p.hold.point.planes[0] + 2) << preset;
+    // Joint differs from aggregation by 7 fewer input channels of the first conv and 2 fewer head outputs.
+    const int64_t w0 = p.aggregation.unet.widths[0];
+    EXPECT_EQ(agg->parameter_count() - joint->parameter_count(), 7 * w0 * 27 + 2 * (w0 + 1)) << preset;
+  }
+  // cpu-small U-Net [16, 32, 64], 21 -> 7, by hand: enc 16048 + 41600 + 166144, up 4112 + 16416,
+  // dec 20800 + 83072, head 119.
+  const ModelPreset small = load_model_preset(dir + "cpu-small.yaml");
+  nn::Rng rng(0);
+  EXPECT_EQ(build_model(small.aggregation, rng)->parameter_count(), 348311);
+  EXPECT_EQ(build_model(small.joint, rng)->parameter_count(), 345253);
+}

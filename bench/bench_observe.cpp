@@ -90,6 +90,11 @@ ArticulatedObject three_part_cabinet() {
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+double thread_cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 // Process CPU time (all threads): the steadier figure when other processes share the cores.
 double process_cpu_ms() {
   timespec t{};
@@ -99,10 +104,13 @@ double process_cpu_ms() {
 
 struct StepTimes {
   double render_ms = 0, fuse_ms = 0, downsample_ms = 0, normals_ms = 0, fps_ms = 0, voxel_ms = 0;
+  double render_cpu = 0, fuse_cpu = 0, downsample_cpu = 0, normals_cpu = 0, fps_cpu = 0, voxel_cpu = 0;
   size_t points = 0, voxels = 0, triangles = 0;
   void add(const StepTimes& o) {
     render_ms += o.render_ms, fuse_ms += o.fuse_ms, downsample_ms += o.downsample_ms, normals_ms += o.normals_ms;
     fps_ms += o.fps_ms, voxel_ms += o.voxel_ms, points += o.points, voxels += o.voxels;
+    render_cpu += o.render_cpu, fuse_cpu += o.fuse_cpu, downsample_cpu += o.downsample_cpu;
+    normals_cpu += o.normals_cpu, fps_cpu += o.fps_cpu, voxel_cpu += o.voxel_cpu;
     triangles = o.triangles;
   }
 };
@@ -118,15 +126,23 @@ StepTimes observe_step(const ArticulatedObject& obj, const CameraRigConfig& rig,
     q[movable[m]] = j.lower + (j.upper - j.lower) * (((s + 1) * (m + 3)) % 7) / 6.0;
   }
   const auto t0 = Clock::now();
+  const double c0 = thread_cpu_ms();
   const std::vector<Camera> cameras = make_camera_rig(rig, static_cast<uint64_t>(s));
   const TriangleSoup soup = posed_soup(obj, q);
   const std::vector<RenderedView> images = render_views(soup, cameras);
   out.render_ms = ms_since(t0);
+  out.render_cpu = thread_cpu_ms() - c0;
   ObservationTimings timings;
   const Observation obs = make_observation(images, cameras, config, static_cast<uint32_t>(s), &timings);
   const auto t1 = Clock::now();
+  const double c1 = thread_cpu_ms();
   const SparseVoxels vox = voxelize(obs.dense, grid);
   out.voxel_ms = ms_since(t1);
+  out.voxel_cpu = thread_cpu_ms() - c1;
+  out.fuse_cpu = timings.fuse_cpu_ms;
+  out.downsample_cpu = timings.downsample_cpu_ms;
+  out.normals_cpu = timings.normals_cpu_ms;
+  out.fps_cpu = timings.fps_cpu_ms;
   out.fuse_ms = timings.fuse_ms;
   out.downsample_ms = timings.downsample_ms;
   out.normals_ms = timings.normals_ms;
@@ -146,6 +162,13 @@ void print(const char* mode, int views, int res, int steps, double wall_ms, doub
       views, res, 1000.0 * steps / wall_ms, mode, workers, cpu_ms / steps, sum.render_ms / steps, sum.fuse_ms / steps,
       sum.downsample_ms / steps, sum.normals_ms / steps, sum.fps_ms / steps, sum.voxel_ms / steps,
       sum.points / steps, sum.voxels / steps, sum.triangles, object.c_str());
+  if (workers > 1)  // one observation per thread: thread CPU time is the whole work of each stage
+    std::printf("# observe %s thread-cpu ms per step: render=%.2f fuse=%.2f downsample=%.2f normals=%.2f fps=%.2f "
+                "voxel=%.2f total=%.2f\n",
+                mode, sum.render_cpu / steps, sum.fuse_cpu / steps, sum.downsample_cpu / steps,
+                sum.normals_cpu / steps, sum.fps_cpu / steps, sum.voxel_cpu / steps,
+                (sum.render_cpu + sum.fuse_cpu + sum.downsample_cpu + sum.normals_cpu + sum.fps_cpu + sum.voxel_cpu) /
+                    steps);
 }
 
 }  // namespace

@@ -32,9 +32,11 @@ struct Observation {
   std::vector<int> sampled;     // index into `dense` of each of the points
 };
 
-// Wall-clock milliseconds of each stage (benchmarks).
+// Milliseconds of each stage (benchmarks): wall clock, and CPU time of the calling thread (the steadier figure
+// when other processes share the cores; it leaves out the work of other OpenMP threads).
 struct ObservationTimings {
   double fuse_ms = 0, downsample_ms = 0, normals_ms = 0, fps_ms = 0;
+  double fuse_cpu_ms = 0, downsample_cpu_ms = 0, normals_cpu_ms = 0, fps_cpu_ms = 0;
 };
 
 // `seed` picks the first FPS point. Throws std::invalid_argument when no camera sees anything ("the point cloud

@@ -11,7 +11,11 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sfa ") + SFA_VERSION + " (git " + SFA_GIT_REV + ")");
   app.require_subcommand(1);
   sfa::add_info_command(app);
+  sfa::add_objects_command(app);
   sfa::add_inspect_command(app);
+  sfa::add_datagen_command(app);
+  sfa::add_dataset_command(app);
+  sfa::add_train_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

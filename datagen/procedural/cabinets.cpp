@@ -108,10 +108,11 @@ Blueprint build_storage_furniture(Rng& rng) {
         Vec3 lhi = hi, rlo = lo;
         lhi.y() = -dstyle.gap / 2;
         rlo.y() = dstyle.gap / 2;
-        bp.links.push_back(make_side_door(lo, lhi, true, dstyle, door_angle));
-        bp.links.push_back(make_side_door(rlo, hi, false, dstyle, door_angle));
+        bp.links.push_back(make_side_door(lo, lhi, true, -W / 2, dstyle, door_angle));
+        bp.links.push_back(make_side_door(rlo, hi, false, W / 2, dstyle, door_angle));
       } else {
-        bp.links.push_back(make_side_door(lo, hi, rng.chance(0.5), dstyle, door_angle));
+        const bool low = rng.chance(0.5);
+        bp.links.push_back(make_side_door(lo, hi, low, low ? -W / 2 : W / 2, dstyle, door_angle));
       }
     }
     z += h + t;
@@ -146,7 +147,7 @@ Blueprint build_refrigerator(Rng& rng) {
     overlay_panel(c, door_t, ds.gap, lo, hi);
     lo.y() = std::max(lo.y(), y_cut_lo);
     hi.y() = std::min(hi.y(), y_cut_hi);
-    bp.links.push_back(make_side_door(lo, hi, low, ds, angle));
+    bp.links.push_back(make_side_door(lo, hi, low, low ? -W / 2 : W / 2, ds, angle));
   };
   auto shelves = [&](const Compartment& c) {
     for (double f : {0.28, 0.62}) add_shelf(body, c, f, 0.012, 0.04, inside);
@@ -215,10 +216,14 @@ Blueprint build_safe(Rng& rng) {
   const bool hinge_low = rng.chance(0.5);
   const double door_t = rng.uniform(0.04, 0.07), angle = rng.uniform(1.5, 2.0), gap = 0.003;
   for (const Compartment& c : parts) {
-    // Inset door, flush with the front, hinged at its front edge: swinging out it never enters the walls.
-    const Vec3 lo(D / 2 - door_t, c.y0 + gap, c.z0 + gap), hi(D / 2, c.y1 - gap, c.z1 - gap);
+    // Inset door, flush with the front, hinged at its front edge. Its back corner at the free edge swings through
+    // a radius hypot(width, thickness), so the gap on that side is width - that radius plus a margin.
+    const double width = c.y1 - c.y0 - 2 * gap;
+    const double free_gap = gap + std::hypot(width, door_t) - width + 0.002;
+    const Vec3 lo(D / 2 - door_t, c.y0 + (hinge_low ? gap : free_gap), c.z0 + gap);
+    const Vec3 hi(D / 2, c.y1 - (hinge_low ? free_gap : gap), c.z1 - gap);
     DoorStyle ds{door_t, gap, rng.chance(0.5) ? HandleStyle::Bar : HandleStyle::Knob, 0.015, shell, metal};
-    BlueprintLink door = make_side_door(lo, hi, hinge_low, ds, angle);
+    BlueprintLink door = make_side_door(lo, hi, hinge_low, hinge_low ? lo.y() : hi.y(), ds, angle);
     door.pivot.x() = D / 2;
     const Vec3 dial_at(D / 2, (lo.y() + hi.y()) / 2 + (hinge_low ? -1 : 1) * 0.1 * (hi.y() - lo.y()),
                        (lo.z() + hi.z()) / 2);
@@ -256,7 +261,7 @@ Blueprint build_microwave(Rng& rng) {
   const double door_t = rng.uniform(0.02, 0.035);
   const Vec3 lo(D / 2, -W / 2 + 0.003, feet + 0.003), hi(D / 2 + door_t, yp, feet + H - 0.003);
   DoorStyle ds{door_t, 0.003, rng.chance(0.6) ? HandleStyle::Bar : HandleStyle::Lip, 0.012, shell, handle};
-  BlueprintLink door = make_side_door(lo, hi, true, ds, rng.uniform(1.4, 1.9));
+  BlueprintLink door = make_side_door(lo, hi, true, -W / 2, ds, rng.uniform(1.4, 1.9));
   const double dw = hi.y() - lo.y(), dh = hi.z() - lo.z();
   door.pieces.push_back(slab({hi.x(), lo.y() + 0.08 * dw, lo.z() + 0.15 * dh},
                              {hi.x() + 0.002, hi.y() - 0.28 * dw, hi.z() - 0.15 * dh}, glass));

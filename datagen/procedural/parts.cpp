@@ -92,7 +92,8 @@ BlueprintLink make_drawer(Rng& rng, const Compartment& c, const DrawerStyle& s, 
   return d;
 }
 
-BlueprintLink make_side_door(const Vec3& lo, const Vec3& hi, bool hinge_low_y, const DoorStyle& s, double max_angle) {
+BlueprintLink make_side_door(const Vec3& lo, const Vec3& hi, bool hinge_low_y, double hinge_y, const DoorStyle& s,
+                             double max_angle) {
   BlueprintLink d;
   d.semantic = "door";
   d.pieces.push_back(slab(lo, hi, s.panel_material));
@@ -102,9 +103,9 @@ BlueprintLink make_side_door(const Vec3& lo, const Vec3& hi, bool hinge_low_y, c
   add_handle(d.pieces, s.handle, {hi.x(), free_y, (lo.z() + hi.z()) / 2}, Vec3::UnitX(), Vec3::UnitZ(),
              std::min(0.4 * height, 0.3), s.handle_thickness, s.handle_material);
   d.joint = JointType::Revolute;
-  // Hinge on the back face at the hinge edge. With the hinge at low y the free edge must swing to +x: rotating
+  // Axis in the plane of the back face. With the hinge at low y the free edge must swing to +x: rotating
   // (0, r, 0) about -z by a positive angle gives +x, so the axis is -z; mirrored for a hinge at high y.
-  d.pivot = Vec3(lo.x(), hinge_low_y ? lo.y() : hi.y(), lo.z());
+  d.pivot = Vec3(lo.x(), hinge_y, lo.z());
   d.axis = Vec3(0, 0, hinge_low_y ? -1.0 : 1.0);
   d.lower = 0;
   d.upper = max_angle;

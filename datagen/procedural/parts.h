@@ -45,11 +45,11 @@ struct DoorStyle {
   double handle_thickness;
   int panel_material, handle_material;
 };
-// A door covering y in [y0, y1], z in [z0, z1] in front of the plane x = front_x, hinged about a vertical axis at
-// its low-y edge (`hinge_low_y`) or high-y edge, on the back face of the panel so it swings out without entering
-// the carcass. Opens by up to `max_angle` radians.
-BlueprintLink make_side_door(const Vec3& panel_lo, const Vec3& panel_hi, bool hinge_low_y, const DoorStyle& s,
-                             double max_angle);
+// A door panel [panel_lo, panel_hi] hinged about a vertical axis through (panel_lo.x, hinge_y) on its low-y side
+// (`hinge_low_y`) or high-y side. For an overlay door hinge_y is the carcass's outer side face, so the panel
+// swings out without entering the carcass at any angle up to pi. Opens by up to `max_angle` radians.
+BlueprintLink make_side_door(const Vec3& panel_lo, const Vec3& panel_hi, bool hinge_low_y, double hinge_y,
+                             const DoorStyle& s, double max_angle);
 // A door hinged about a horizontal (Y) axis at its bottom edge that falls open to the front (dishwasher, oven).
 BlueprintLink make_bottom_door(const Vec3& panel_lo, const Vec3& panel_hi, const DoorStyle& s, double max_angle);
 // A lid lying on the plane z = panel_lo.z, hinged about a Y axis at its back (low-x) edge, opening upwards.

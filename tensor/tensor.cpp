@@ -2,7 +2,9 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <mutex>
 #include <sstream>
+#include <unordered_map>
 
 #include "tensor/autograd.h"
 #include "tensor/parallel.h"
@@ -18,12 +20,77 @@ const char* dtype_name(DType d) {
 }
 size_t dtype_size(DType d) { return d == DType::F32 ? 4 : 8; }
 
+// A caching allocator for large buffers. Training repeats the same shapes every step, and a fresh multi-MB buffer
+// from the system costs a page fault per 4 KB on first touch (measured ~20% of a Point Transformer block's time);
+// freed buffers are kept by exact (page-rounded) size and handed out again. Small buffers go straight to malloc.
+// The cache is bounded (SFA_ALLOC_CACHE_MB, default 2048); beyond it buffers are returned to the system.
+namespace {
+class BufferCache {
+ public:
+  static BufferCache& instance() {
+    static BufferCache* cache = new BufferCache();  // never destroyed: buffers may be freed during exit
+    return *cache;
+  }
+  void* allocate(size_t bytes) {
+    if (bytes < kMinCached) return aligned(bytes);
+    const size_t key = round(bytes);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = free_.find(key);
+      if (it != free_.end() && !it->second.empty()) {
+        void* p = it->second.back();
+        it->second.pop_back();
+        cached_ -= key;
+        return p;
+      }
+    }
+    void* p = aligned(key);
+    if (!p) {  // out of memory: drop the cache and try once more
+      release_all();
+      p = aligned(key);
+    }
+    return p;
+  }
+  void release(void* p, size_t bytes) {
+    if (!p) return;
+    if (bytes < kMinCached) return std::free(p);
+    const size_t key = round(bytes);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (cached_ + key <= limit_) {
+        free_[key].push_back(p);
+        cached_ += key;
+        return;
+      }
+    }
+    std::free(p);
+  }
+
+ private:
+  static constexpr size_t kMinCached = size_t(1) << 16;
+  BufferCache() {
+    if (const char* env = std::getenv("SFA_ALLOC_CACHE_MB")) limit_ = size_t(std::strtoull(env, nullptr, 10)) << 20;
+  }
+  static size_t round(size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
+  static void* aligned(size_t bytes) { return std::aligned_alloc(64, ((bytes + 63) / 64) * 64 ? ((bytes + 63) / 64) * 64 : 64); }
+  void release_all() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [k, v] : free_)
+      for (void* p : v) std::free(p);
+    free_.clear();
+    cached_ = 0;
+  }
+  std::mutex mutex_;
+  std::unordered_map<size_t, std::vector<void*>> free_;
+  size_t cached_ = 0, limit_ = size_t(2048) << 20;
+};
+}  // namespace
+
 Storage::Storage(size_t nbytes) : bytes(nbytes) {
-  const size_t rounded = ((nbytes + 63) / 64) * 64;
-  data = std::aligned_alloc(64, rounded ? rounded : 64);
+  data = BufferCache::instance().allocate(nbytes);
   if (!data) throw std::bad_alloc();
 }
-Storage::~Storage() { std::free(data); }
+Storage::~Storage() { BufferCache::instance().release(data, bytes); }
 
 void check_defined(const char* op, const Tensor& t) {
   if (!t.defined()) throw std::invalid_argument(std::string(op) + ": undefined tensor");

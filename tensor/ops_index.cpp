@@ -21,16 +21,6 @@ void check_index(const char* op, const Tensor& index, int64_t bound, const Shape
                               shape_str(xshape));
 }
 
-struct Around {
-  int64_t outer = 1, D = 1, inner = 1;
-};
-Around around(const Shape& s, int dim) {
-  Around a;
-  for (int d = 0; d < dim; ++d) a.outer *= s[d];
-  a.D = s[dim];
-  for (int d = dim + 1; d < (int)s.size(); ++d) a.inner *= s[d];
-  return a;
-}
 
 // gather/scatter addressing: for every element of `index` (shape is), the offset in a tensor of shape xs whose
 // coordinate along dim is replaced by the index value. Visits fibers in parallel, each fiber along dim in order.

@@ -100,17 +100,6 @@ void sum_kernel(const Tensor& x, const std::vector<int>& dims, T* out) {
   });
 }
 
-// View a tensor as [outer, D, inner] around `dim`.
-struct Around {
-  int64_t outer = 1, D = 1, inner = 1;
-};
-Around around(const Shape& s, int dim) {
-  Around a;
-  for (int d = 0; d < dim; ++d) a.outer *= s[d];
-  a.D = s[dim];
-  for (int d = dim + 1; d < (int)s.size(); ++d) a.inner *= s[d];
-  return a;
-}
 
 // max (sign = +1) or min (sign = -1) over one dim: values and the index of the first extremum.
 std::pair<Tensor, Tensor> extremum_dim(const char* op, const Tensor& x, int dim, bool keepdim, int sign) {

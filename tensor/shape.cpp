@@ -64,4 +64,12 @@ std::vector<int64_t> broadcast_strides(const Shape& in, const Shape& out) {
   return st;
 }
 
+Around around(const Shape& s, int dim) {
+  Around a;
+  for (int d = 0; d < dim; ++d) a.outer *= s[d];
+  a.D = s[dim];
+  for (int d = dim + 1; d < (int)s.size(); ++d) a.inner *= s[d];
+  return a;
+}
+
 }  // namespace sfa

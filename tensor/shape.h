@@ -20,4 +20,10 @@ Shape broadcast_shapes(const char* op, const Shape& a, const Shape& b);
 // Strides of `in` read as if it had shape `out` (0 on broadcast dims). `in` must broadcast to `out`.
 std::vector<int64_t> broadcast_strides(const Shape& in, const Shape& out);
 
+// A shape viewed as [outer, D, inner] around one dim (reductions and indexing along `dim`).
+struct Around {
+  int64_t outer = 1, D = 1, inner = 1;
+};
+Around around(const Shape& s, int dim);
+
 }  // namespace sfa

@@ -106,7 +106,7 @@ DatagenResult run_datagen(const DatagenJob& job) {
   double last_print = -1.0;
   const auto print_progress = [&](bool final) {
     const double el = std::chrono::duration<double>(Clock::now() - start).count();
-    if (!job.progress || (!final && el - last_print < (tty ? 0.2 : 5.0))) return;
+    if (!job.progress || (!final && (el - last_print < (tty ? 0.2 : 5.0) || done.load() == pending.size()))) return;
     last_print = el;
     const size_t d = done.load();
     const double rate = el > 0 ? steps.load() / el : 0.0;

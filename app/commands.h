@@ -8,4 +8,6 @@ namespace sfa {
 void add_info_command(CLI::App& app);   // app/info.cpp: build configuration, threads, SIMD
 void add_objects_command(CLI::App& app);  // datagen/cli/objects_cli.cpp: procedural objects (generate, categories)
 void add_inspect_command(CLI::App& app);  // datagen/cli/inspect_cli.cpp: PNG of an object at three joint states
+void add_datagen_command(CLI::App& app);  // datagen/cli/datagen_cli.cpp: episodes -> HDF5 dataset
+void add_dataset_command(CLI::App& app);  // datagen/cli/dataset_cli.cpp: dataset info / check
 }  // namespace sfa

@@ -13,6 +13,8 @@ int main(int argc, char** argv) {
   sfa::add_info_command(app);
   sfa::add_objects_command(app);
   sfa::add_inspect_command(app);
+  sfa::add_datagen_command(app);
+  sfa::add_dataset_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

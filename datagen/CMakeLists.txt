@@ -26,6 +26,9 @@ sfa_datagen_library(sfa_datagen_episodes datagen/episodes sfa_datagen_observe sf
 sfa_datagen_library(sfa_datagen_cli datagen/cli sfa_datagen_episodes sfa_datagen_observe sfa_datagen_sim
                     sfa_datagen_procedural CLI11::CLI11 yaml-cpp)
 
+# The dataset records the generator's git revision.
+target_compile_definitions(sfa_datagen_cli PRIVATE SFA_GIT_REV="${SFA_GIT_REV}")
+
 add_library(sfa_datagen INTERFACE)
 target_link_libraries(sfa_datagen INTERFACE sfa_datagen_cli sfa_datagen_episodes sfa_datagen_dataset sfa_datagen_observe sfa_datagen_render
                       sfa_datagen_sim sfa_datagen_procedural sfa_datagen_objects HDF5::HDF5)

@@ -1,12 +1,14 @@
 // Datagen throughput and size: whole `sfa datagen` runs (procedural:train objects, generation + episodes + HDF5
 // shards + merge) with each preset. Prints per preset
 //   BENCH datagen preset=<name> steps_per_s=<step records per second> mb_per_episode=<MB> episodes=<..>
-//         threads=<..> seconds=<..> ms_per_step_per_thread=<..>
+//         threads=<..> seconds=<..> ms_per_step_per_thread=<..> cpu_steps_per_s=<steps per process-CPU second>
+// (the CPU figure, merge included, is the steadier one when other processes share the cores)
 // A step record is one observation with its targets (T + 1 = 6 per episode).
 //   bench_datagen [--configs DIR] [--count-small 24] [--count-paper 6] [--threads 2]
 #include <omp.h>
 #include <unistd.h>
 
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -42,12 +44,14 @@ int main(int argc, char** argv) try {
     job.seed = 1;
     job.threads = threads;
     job.progress = false;
+    const std::clock_t cpu0 = std::clock();
     const sfa::datagen::DatagenResult r = sfa::datagen::run_datagen(job);
+    const double cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;  // incl. merge
     const double steps_per_s = r.seconds > 0 ? r.steps / r.seconds : 0.0;
     std::printf("BENCH datagen preset=%s steps_per_s=%.2f mb_per_episode=%.3f episodes=%zu failed=%zu threads=%d "
-                "seconds=%.1f ms_per_step_per_thread=%.1f\n",
+                "seconds=%.1f ms_per_step_per_thread=%.1f cpu_steps_per_s=%.2f\n",
                 preset.c_str(), steps_per_s, r.episodes ? r.file_bytes / 1e6 / r.episodes : 0.0, r.episodes, r.failed,
-                threads, r.seconds, steps_per_s > 0 ? 1000.0 * threads / steps_per_s : 0.0);
+                threads, r.seconds, steps_per_s > 0 ? 1000.0 * threads / steps_per_s : 0.0, cpu_s > 0 ? r.steps / cpu_s : 0.0);
     std::fflush(stdout);
   }
   fs::remove_all(dir);

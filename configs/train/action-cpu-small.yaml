@@ -1,0 +1,26 @@
+# Training config: action nets (hold + push), cpu-small preset. Every key: train/README.md.
+task: action
+model: ../models/cpu-small.yaml   # model preset, relative to this file
+seed: 0                           # --seed overrides
+epochs: 20
+batch_size: 4                     # point clouds per step
+max_train_samples: 0              # per epoch; 0 = every sample of --data
+max_val_samples: 200              # 0 = every sample of --val
+prefetch: 2                       # batches the loader thread keeps ready
+checkpoint_every: 200             # steps; also after every epoch
+optimizer:
+  kind: adamw                     # sgd | adam | adamw
+  lr: 0.001
+  weight_decay: 0.0001
+  grad_clip: 1.0                  # max global gradient norm; 0 = off
+schedule:
+  kind: cosine                    # constant | cosine | step (per epoch)
+  min_lr: 0.00001
+augment:
+  rotate_z: true                  # any angle about Z for points
+  jitter: 0.005                   # xyz noise std
+  color_jitter: 0.05
+action:
+  hold_pos_weight: 1.0            # BCE pos_weight of the no-flow (hold) labels
+  push_loss_weight: 1.0           # loss = hold BCE + w * push MSE
+  top_k: 100                      # hold metric: precision of the top-k scores

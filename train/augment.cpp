@@ -1,0 +1,103 @@
+#include "train/augment.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace sfa::train {
+
+namespace ds = datagen::dataset;
+
+float ColorJitter::apply(float value, int c) const {
+  return std::clamp(value * scale[c] + shift[c], 0.0f, 1.0f);
+}
+
+namespace {
+
+ColorJitter draw_color(double amount, nn::Rng& rng) {
+  ColorJitter j;
+  for (int c = 0; c < 3; ++c) {
+    j.scale[c] = static_cast<float>(1.0 + rng.uniform(-amount, amount));
+    j.shift[c] = static_cast<float>(rng.uniform(-amount, amount));
+  }
+  return j;
+}
+
+}  // namespace
+
+PointAugment draw_point_augment(const AugmentConfig& config, bool enabled, nn::Rng& rng) {
+  PointAugment a;
+  if (!enabled) return a;
+  // Every draw happens whatever the settings, so turning one option off does not change the others' values.
+  const double angle = rng.uniform(0.0, 2.0 * M_PI);
+  a.angle = config.rotate_z ? angle : 0.0;
+  a.jitter = config.jitter;
+  a.color = draw_color(config.color_jitter, rng);
+  return a;
+}
+
+VolumeAugment draw_volume_augment(const AugmentConfig& config, bool enabled, nn::Rng& rng) {
+  VolumeAugment a;
+  if (!enabled) return a;
+  const int turns = static_cast<int>(rng.randint(4));
+  a.quarter_turns = config.rotate_z ? turns : 0;
+  a.color = draw_color(config.color_jitter, rng);
+  return a;
+}
+
+std::array<float, 3> rotate_z(const std::array<float, 3>& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return {static_cast<float>(c * v[0] - s * v[1]), static_cast<float>(s * v[0] + c * v[1]), v[2]};
+}
+
+void augment_points(const PointAugment& aug, std::vector<float>& points, std::vector<float*> flows, size_t n,
+                    nn::Rng& rng) {
+  const double c = std::cos(aug.angle), s = std::sin(aug.angle);
+  auto turn = [&](float* v) {
+    const double x = v[0], y = v[1];
+    v[0] = static_cast<float>(c * x - s * y);
+    v[1] = static_cast<float>(s * x + c * y);
+  };
+  for (size_t i = 0; i < n; ++i) {
+    float* p = &points[i * ds::kPointChannels];
+    if (aug.angle != 0) {
+      turn(p);
+      turn(p + 3);
+    }
+    if (aug.jitter > 0)
+      for (int a = 0; a < 3; ++a) p[a] += static_cast<float>(aug.jitter * rng.normal());
+    for (int k = 0; k < 3; ++k) p[6 + k] = aug.color.apply(p[6 + k], k);
+  }
+  if (aug.angle != 0)
+    for (float* f : flows)
+      if (f)
+        for (size_t i = 0; i < n; ++i) turn(f + 3 * i);
+}
+
+ds::SparseVolume augment_volume(const VolumeAugment& aug, const ds::SparseVolume& in) {
+  ds::SparseVolume out = in;
+  const int v = in.resolution;
+  const size_t m = in.size();
+  const bool has_features = !in.features.empty();
+  for (int t = 0; t < aug.quarter_turns; ++t)
+    for (size_t e = 0; e < m; ++e) {
+      uint16_t* ijk = &out.ijk[3 * e];
+      const uint16_t i = ijk[0], j = ijk[1];
+      ijk[0] = static_cast<uint16_t>(v - 1 - j);  // x' = -y
+      ijk[1] = i;                                 // y' = x
+      if (has_features) {
+        float* n = &out.features[e * ds::kVoxelChannels + 1];
+        const float nx = n[0], ny = n[1];
+        n[0] = -ny;
+        n[1] = nx;
+      }
+    }
+  if (has_features)
+    for (size_t e = 0; e < m; ++e)
+      for (int k = 0; k < 3; ++k) {
+        float& c = out.features[e * ds::kVoxelChannels + 4 + k];
+        c = aug.color.apply(c, k);
+      }
+  return out;
+}
+
+}  // namespace sfa::train

@@ -1,0 +1,177 @@
+#include "train/batches.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "models/voxel_volume.h"
+#include "tensor/ops.h"
+#include "train/augment.h"
+
+namespace sfa::train {
+
+namespace ds = datagen::dataset;
+
+namespace {
+
+std::string where(const ds::DatasetReader& r, const SampleRef& ref) {
+  return r.path() + ": episode " + r.episode_name(ref.episode) + " step " + std::to_string(ref.step);
+}
+
+void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec, const SampleRef& ref, nn::Rng& rng,
+                         std::vector<models::PointInput>& hold_in, std::vector<models::PointInput>& push_in,
+                         std::vector<float>& hold_target, std::vector<float>& flow_target) {
+  ds::StepRecord s = reader.read_step(ref.episode, ref.step);
+  const size_t n = static_cast<size_t>(reader.header().num_points);
+  const PointAugment aug = draw_point_augment(spec.config->augment, spec.augment, rng);
+  augment_points(aug, s.points, {s.flow.data()}, n, rng);
+  std::vector<float> history(n * models::kHistoryChannels, 0.0f);
+  for (size_t i = 0; i < n; ++i) {
+    if (s.label[i] >= models::kHistoryChannels)
+      throw std::runtime_error(where(reader, ref) + ": point " + std::to_string(i) + " has history label " +
+                               std::to_string(s.label[i]) + " outside 0..6");
+    history[i * models::kHistoryChannels + s.label[i]] = 1.0f;
+  }
+  std::vector<size_t> still;
+  size_t least = 0;
+  double least_flow = INFINITY;
+  for (size_t i = 0; i < n; ++i) {
+    if (s.hold[i]) still.push_back(i);
+    const double f = std::hypot(s.flow[3 * i], s.flow[3 * i + 1], s.flow[3 * i + 2]);
+    if (f < least_flow) least_flow = f, least = i;
+  }
+  const size_t hold = still.empty() ? least : still[rng.randint(static_cast<int64_t>(still.size()))];
+  const std::array<float, 3> hold_point{s.points[hold * 9], s.points[hold * 9 + 1], s.points[hold * 9 + 2]};
+  const Tensor points = Tensor::from_vector(s.points, {static_cast<int64_t>(n), ds::kPointChannels});
+  const Tensor h = Tensor::from_vector(history, {static_cast<int64_t>(n), models::kHistoryChannels});
+  hold_in.push_back(models::make_hold_input(points, h));
+  push_in.push_back(models::make_push_input(points, h, hold_point));
+  for (size_t i = 0; i < n; ++i) hold_target.push_back(s.hold[i] ? 1.0f : 0.0f);
+  flow_target.insert(flow_target.end(), s.flow.begin(), s.flow.end());
+}
+
+Tensor dense_features(const ds::SparseVolume& v) {
+  return models::densify_features_ijk(v.ijk, v.features, ds::kVoxelChannels, v.resolution);
+}
+
+// (1 - e) one-hot + e r, r a random distribution per voxel and e ~ U(0, noise) per sample: inputs that look
+// like the aggregation net's own soft predictions, not only certain ones.
+Tensor noisy_history(const Tensor& labels, double noise, bool enabled, nn::Rng& rng) {
+  Tensor h = models::one_hot_labels(labels);
+  const double e = rng.uniform(0.0, noise);
+  if (!enabled || e <= 0) return h;
+  const int64_t C = models::kHistoryChannels, vol = labels.numel();
+  float* d = h.data<float>();
+  for (int64_t x = 0; x < vol; ++x) {
+    double r[models::kHistoryChannels], total = 0;
+    for (int64_t c = 0; c < C; ++c) total += r[c] = rng.uniform();
+    for (int64_t c = 0; c < C; ++c)
+      d[c * vol + x] = static_cast<float>((1 - e) * d[c * vol + x] + e * r[c] / total);
+  }
+  return h;
+}
+
+}  // namespace
+
+std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchSpec& spec,
+                                   const std::vector<SampleRef>& refs, int64_t first_position) {
+  if (refs.empty()) throw std::invalid_argument("build_batch: no samples");
+  const TrainConfig& cfg = *spec.config;
+  const int64_t v = spec.grid.resolution;
+  if (cfg.task != Task::Action && reader.resolution() != v)
+    throw std::runtime_error(reader.path() + ": volumes read at resolution " + std::to_string(reader.resolution()) +
+                             ", the net's grid is " + std::to_string(v));
+  auto rng_of = [&](size_t i) {
+    return nn::Rng(derive_seed(cfg.seed, spec.stream, static_cast<uint64_t>(spec.epoch),
+                               static_cast<uint64_t>(first_position) + i));
+  };
+
+  if (cfg.task == Task::Action) {
+    auto b = std::make_unique<ActionBatch>();
+    std::vector<models::PointInput> hold_in, push_in;
+    std::vector<float> hold_target, flow_target;
+    for (size_t i = 0; i < refs.size(); ++i) {
+      nn::Rng rng = rng_of(i);
+      build_action_sample(reader, spec, refs[i], rng, hold_in, push_in, hold_target, flow_target);
+    }
+    b->samples = static_cast<int64_t>(refs.size());
+    b->hold_input = models::batch_points(hold_in);
+    b->push_input = models::batch_points(push_in);
+    const int64_t N = static_cast<int64_t>(hold_target.size());
+    b->hold_target = Tensor::from_vector(hold_target, {N});
+    b->flow_target = Tensor::from_vector(flow_target, {N, 3});
+    return b;
+  }
+
+  if (cfg.task == Task::Aggregation) {
+    auto b = std::make_unique<AggregationBatch>();
+    std::vector<Tensor> inputs, targets;
+    for (size_t i = 0; i < refs.size(); ++i) {
+      nn::Rng rng = rng_of(i);
+      const ds::StepRecord prev = reader.read_step(refs[i].episode, refs[i].step - 1);
+      const ds::StepRecord cur = reader.read_step(refs[i].episode, refs[i].step);
+      const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
+      const ds::SparseVolume hp = augment_volume(aug, prev.history), ht = augment_volume(aug, cur.history);
+      const Tensor h_prev = noisy_history(models::densify_labels_ijk(hp.ijk, hp.labels, v),
+                                          cfg.aggregation.history_noise, spec.augment, rng);
+      inputs.push_back(models::make_aggregation_input(h_prev, dense_features(augment_volume(aug, prev.voxels)),
+                                                      dense_features(augment_volume(aug, cur.voxels))));
+      targets.push_back(models::densify_labels_ijk(ht.ijk, ht.labels, v));
+    }
+    b->samples = static_cast<int64_t>(refs.size());
+    b->input = stack(inputs, 0);
+    b->target = stack(targets, 0);
+    return b;
+  }
+
+  auto b = std::make_unique<JointBatch>();
+  const int64_t B = static_cast<int64_t>(refs.size()), vol = v * v * v;
+  std::vector<Tensor> inputs;
+  std::vector<float> type(B * vol, 0.0f), axis(B * 3 * vol, 0.0f), dist(B * vol, 0.0f), part(B * vol, 0.0f),
+      pivot_mask(B * vol, 0.0f);
+  const float size = spec.grid.voxel_size();
+  for (int64_t s = 0; s < B; ++s) {
+    nn::Rng rng = rng_of(static_cast<size_t>(s));
+    const ds::StepRecord prev = reader.read_step(refs[s].episode, refs[s].step - 1);
+    const ds::StepRecord cur = reader.read_step(refs[s].episode, refs[s].step);
+    const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
+    inputs.push_back(models::make_joint_input(dense_features(augment_volume(aug, prev.voxels)),
+                                              dense_features(augment_volume(aug, cur.voxels))));
+    const ds::MoveRecord& m = prev.move;
+    const double turn = aug.quarter_turns * M_PI / 2;
+    const std::array<float, 3> ax = rotate_z(m.axis, turn), pv = rotate_z(m.pivot, turn);
+    JointTruth truth;
+    truth.type = m.joint_type;
+    truth.axis = canonical_axis({ax[0], ax[1], ax[2]});
+    truth.pivot = {pv[0], pv[1], pv[2]};
+    const ds::SparseVolume ht = augment_volume(aug, cur.history);
+    if (m.label >= 2) {  // label 1 = the base and untracked parts: nothing to single out
+      for (size_t e = 0; e < ht.size(); ++e) {
+        if (ht.labels[e] != m.label) continue;
+        truth.supervised = true;
+        const uint16_t* ijk = &ht.ijk[3 * e];
+        const int64_t x = (static_cast<int64_t>(ijk[0]) * v + ijk[1]) * v + ijk[2];
+        const Vec3 c{spec.grid.min[0] + (ijk[0] + 0.5) * size, spec.grid.min[1] + (ijk[1] + 0.5) * size,
+                     spec.grid.min[2] + (ijk[2] + 0.5) * size};
+        part[s * vol + x] = 1.0f;
+        type[s * vol + x] = static_cast<float>(m.joint_type);
+        for (int a = 0; a < 3; ++a) axis[(s * 3 + a) * vol + x] = static_cast<float>(truth.axis[a]);
+        if (m.joint_type == 0) {
+          pivot_mask[s * vol + x] = 1.0f;
+          dist[s * vol + x] = static_cast<float>(distance_to_line(c, truth.pivot, truth.axis));
+        }
+      }
+    }
+    b->truth.push_back(truth);
+  }
+  b->samples = B;
+  b->input = stack(inputs, 0);
+  b->targets.type = Tensor::from_vector(type, {B, 1, v, v, v});
+  b->targets.axis = Tensor::from_vector(axis, {B, 3, v, v, v});
+  b->targets.distance = Tensor::from_vector(dist, {B, 1, v, v, v});
+  b->targets.part_mask = Tensor::from_vector(part, {B, 1, v, v, v});
+  b->targets.pivot_mask = Tensor::from_vector(pivot_mask, {B, 1, v, v, v});
+  return b;
+}
+
+}  // namespace sfa::train

@@ -1,0 +1,65 @@
+// One training batch per task, built from dataset records by the loader thread (train/loader.h):
+//  * action: P_t ⊕ one-hot of each point's ground-truth history label (the value of H_t^gt at the point,
+//    rotation-invariant so points may turn by any angle), the hold labels, and the push input with the hold point
+//    drawn uniformly among the ground-truth no-flow points (the point of least flow when none has zero flow);
+//  * aggregation: H_{t-1}^gt (one-hot, optionally mixed with noise) ⊕ V_{t-1} ⊕ V_t, target H_t^gt;
+//  * joint: V_{t-1} ⊕ V_t and the dense per-voxel targets of the move t-1 -> t (train/losses.h).
+// Sample i of a batch draws its augmentation from nn::Rng(derive_seed(seed, stream, epoch, position)), position =
+// its place in the epoch's order, so a batch depends only on (config, seed, epoch, position).
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "datagen/dataset/reader.h"
+#include "models/model_config.h"
+#include "models/point_input.h"
+#include "train/joint_geometry.h"
+#include "train/losses.h"
+#include "train/sample_order.h"
+#include "train/train_config.h"
+
+namespace sfa::train {
+
+struct Batch {
+  virtual ~Batch() = default;
+  int64_t samples = 0;
+};
+
+struct ActionBatch : Batch {
+  models::PointBatch hold_input;  // 16 channels
+  models::PointBatch push_input;  // 17 channels
+  Tensor hold_target;             // [N] float 0/1
+  Tensor flow_target;             // [N, 3]
+};
+
+struct AggregationBatch : Batch {
+  Tensor input;   // [B, 21, v, v, v]
+  Tensor target;  // int64 [B, v, v, v]
+};
+
+struct JointTruth {
+  bool supervised = false;  // the moved part has a tracked label (2..6) and voxels
+  int type = 0;             // 0 revolute, 1 prismatic
+  Vec3 axis{0, 0, 1};       // canonical
+  Vec3 pivot{0, 0, 0};
+};
+
+struct JointBatch : Batch {
+  Tensor input;  // [B, 14, v, v, v]
+  JointTargets targets;
+  std::vector<JointTruth> truth;  // per sample
+};
+
+struct BatchSpec {
+  const TrainConfig* config = nullptr;
+  models::VoxelGrid grid;  // of the net being trained
+  bool augment = false;    // off for validation
+  uint64_t stream = kTrainSampleStream;
+  int64_t epoch = 0;
+};
+
+// refs[i] sits at epoch position first_position + i. Errors (bad labels, damaged records) name the file.
+std::unique_ptr<Batch> build_batch(const datagen::dataset::DatasetReader& reader, const BatchSpec& spec,
+                                   const std::vector<SampleRef>& refs, int64_t first_position);
+
+}  // namespace sfa::train

@@ -1,0 +1,32 @@
+#include "train/losses.h"
+
+#include "models/volume_nets.h"
+#include "nn/loss.h"
+#include "tensor/ops.h"
+
+namespace sfa::train {
+
+Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_weight) {
+  return nn::bce_with_logits(logits, hold_target, nn::Reduction::Mean, Tensor::scalar(pos_weight));
+}
+
+Tensor push_loss(const Tensor& flow, const Tensor& flow_target) { return nn::mse_loss(flow, flow_target); }
+
+Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights) {
+  nn::CrossEntropyOptions o;
+  o.weight = Tensor::from_vector(std::vector<float>(class_weights.begin(), class_weights.end()),
+                                 {static_cast<int64_t>(class_weights.size())});
+  return nn::cross_entropy(logits, target, o);
+}
+
+JointLoss joint_loss(const Tensor& output, const JointTargets& t, const JointLossConfig& w) {
+  const models::JointPrediction p = models::split_joint_output(output);
+  JointLoss l;
+  l.type = nn::bce_with_logits(p.type_logit, t.type, nn::Reduction::Mean, Tensor(), t.part_mask);
+  l.axis = nn::cosine_loss(p.axis, t.axis, 1, squeeze(t.part_mask, 1));
+  l.pivot = nn::mse_loss(p.pivot_distance, t.distance, nn::Reduction::Mean, t.pivot_mask);
+  l.total = l.type * w.type_weight + l.axis * w.axis_weight + l.pivot * w.pivot_weight;
+  return l;
+}
+
+}  // namespace sfa::train

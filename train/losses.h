@@ -1,0 +1,35 @@
+// The supervision of paper §III (SPEC §4), as differentiable 0-d losses over a batch:
+//  * hold: BCE with logits vs the hold labels (1 = no flow), positive weight configurable;
+//  * push: MSE vs the ground-truth flow;
+//  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels);
+//  * joint: BCE on the type logit (target 1 = prismatic), cosine loss on the axis, MSE on the pivot distance —
+//    type and axis only on the moved part's voxels, the pivot distance only there and only for revolute joints.
+#pragma once
+#include <array>
+
+#include "tensor/tensor.h"
+#include "train/train_config.h"
+
+namespace sfa::train {
+
+Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_weight);  // [N], [N]
+Tensor push_loss(const Tensor& flow, const Tensor& flow_target);                       // [N, 3], [N, 3]
+// logits [B, 7, v, v, v], target int64 [B, v, v, v]
+Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights);
+
+// Dense per-voxel targets of a joint batch, all [B, c, v, v, v].
+struct JointTargets {
+  Tensor type;        // c = 1: joint type of the moved part (0 revolute, 1 prismatic)
+  Tensor axis;        // c = 3: canonical unit axis (train/joint_geometry.h)
+  Tensor distance;    // c = 1: perpendicular distance of the voxel centre to the axis line
+  Tensor part_mask;   // c = 1: 1 on voxels of the moved part (H_t^gt label = the move's label)
+  Tensor pivot_mask;  // c = 1: part_mask and the joint is revolute
+};
+
+struct JointLoss {
+  Tensor type, axis, pivot, total;  // total = weighted sum (JointLossConfig)
+};
+// output: the JointNet output [B, 5, v, v, v] (type logit, axis, pivot distance).
+JointLoss joint_loss(const Tensor& output, const JointTargets& targets, const JointLossConfig& weights);
+
+}  // namespace sfa::train

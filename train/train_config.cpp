@@ -1,0 +1,186 @@
+#include "train/train_config.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "train/yaml_section.h"
+
+namespace sfa::train {
+
+const char* task_name(Task task) {
+  switch (task) {
+    case Task::Action: return "action";
+    case Task::Aggregation: return "aggregation";
+    case Task::Joint: return "joint";
+  }
+  return "?";
+}
+
+Task parse_task(const std::string& name) {
+  if (name == "action") return Task::Action;
+  if (name == "aggregation") return Task::Aggregation;
+  if (name == "joint") return Task::Joint;
+  throw std::invalid_argument("unknown training task '" + name + "' (action | aggregation | joint)");
+}
+
+namespace {
+
+void positive(YamlSection& s, const std::string& key, double v) {
+  if (!(v > 0)) s.fail(key, "must be > 0");
+}
+void non_negative(YamlSection& s, const std::string& key, double v) {
+  if (!(v >= 0)) s.fail(key, "must be >= 0");
+}
+
+}  // namespace
+
+TrainConfig parse_train_config(const std::string& text, const std::string& source, const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty config");
+  TrainConfig c;
+  c.source = source;
+  c.text = text;
+  YamlSection s(root, "", source);
+
+  s.require("task");
+  std::string task;
+  s.get("task", task);
+  try {
+    c.task = parse_task(task);
+  } catch (const std::invalid_argument& e) {
+    s.fail("task", e.what());
+  }
+
+  s.require("model");
+  s.get("model", c.model_preset);
+  std::filesystem::path preset(c.model_preset);
+  if (preset.is_relative()) preset = std::filesystem::path(base_dir) / preset;
+  c.model_preset = preset.lexically_normal().string();
+  if (!std::filesystem::is_regular_file(c.model_preset))
+    s.fail("model", "model preset file '" + c.model_preset + "' does not exist");
+  try {
+    c.models = models::load_model_preset(c.model_preset);
+  } catch (const std::exception& e) {
+    s.fail("model", std::string("bad model preset: ") + e.what());
+  }
+
+  int64_t seed = 0;
+  s.get("seed", seed);
+  if (seed < 0) s.fail("seed", "must be >= 0");
+  c.seed = static_cast<uint64_t>(seed);
+  s.get("epochs", c.epochs);
+  if (c.epochs < 1) s.fail("epochs", "must be >= 1");
+  s.get("batch_size", c.batch_size);
+  if (c.batch_size < 1) s.fail("batch_size", "must be >= 1");
+  s.get("max_train_samples", c.max_train_samples);
+  if (c.max_train_samples < 0) s.fail("max_train_samples", "must be >= 0 (0 = all)");
+  s.get("max_val_samples", c.max_val_samples);
+  if (c.max_val_samples < 0) s.fail("max_val_samples", "must be >= 0 (0 = all)");
+  s.get("prefetch", c.prefetch);
+  if (c.prefetch < 1) s.fail("prefetch", "must be >= 1");
+  s.get("checkpoint_every", c.checkpoint_every);
+  if (c.checkpoint_every < 1) s.fail("checkpoint_every", "must be >= 1");
+
+  {
+    YamlSection o = s.child("optimizer");
+    o.get("kind", c.optimizer.kind);
+    if (c.optimizer.kind != "sgd" && c.optimizer.kind != "adam" && c.optimizer.kind != "adamw")
+      o.fail("kind", "must be sgd, adam or adamw, got '" + c.optimizer.kind + "'");
+    o.get("lr", c.optimizer.lr);
+    positive(o, "lr", c.optimizer.lr);
+    o.get("weight_decay", c.optimizer.weight_decay);
+    non_negative(o, "weight_decay", c.optimizer.weight_decay);
+    o.get("momentum", c.optimizer.momentum);
+    if (!(c.optimizer.momentum >= 0 && c.optimizer.momentum < 1)) o.fail("momentum", "must be in [0, 1)");
+    o.get("grad_clip", c.optimizer.grad_clip);
+    non_negative(o, "grad_clip", c.optimizer.grad_clip);
+    o.finish();
+  }
+  {
+    YamlSection o = s.child("schedule");
+    o.get("kind", c.schedule.kind);
+    if (c.schedule.kind != "constant" && c.schedule.kind != "cosine" && c.schedule.kind != "step")
+      o.fail("kind", "must be constant, cosine or step, got '" + c.schedule.kind + "'");
+    o.get("min_lr", c.schedule.min_lr);
+    non_negative(o, "min_lr", c.schedule.min_lr);
+    o.get("step_epochs", c.schedule.step_epochs);
+    if (c.schedule.step_epochs < 1) o.fail("step_epochs", "must be >= 1");
+    o.get("gamma", c.schedule.gamma);
+    positive(o, "gamma", c.schedule.gamma);
+    o.finish();
+  }
+  {
+    YamlSection o = s.child("augment");
+    o.get("rotate_z", c.augment.rotate_z);
+    o.get("jitter", c.augment.jitter);
+    non_negative(o, "jitter", c.augment.jitter);
+    o.get("color_jitter", c.augment.color_jitter);
+    if (!(c.augment.color_jitter >= 0 && c.augment.color_jitter < 1)) o.fail("color_jitter", "must be in [0, 1)");
+    o.finish();
+  }
+  // Only the section of the config's own task is allowed: a joint setting in an action config is a mistake.
+  for (Task other : {Task::Action, Task::Aggregation, Task::Joint})
+    if (other != c.task && s.has(task_name(other)))
+      s.fail(task_name(other), std::string("is a setting of task ") + task_name(other) + ", this config's task is " +
+                                   task_name(c.task));
+  if (c.task == Task::Action) {
+    YamlSection o = s.child("action");
+    o.get("hold_pos_weight", c.action.hold_pos_weight);
+    positive(o, "hold_pos_weight", c.action.hold_pos_weight);
+    o.get("push_loss_weight", c.action.push_loss_weight);
+    non_negative(o, "push_loss_weight", c.action.push_loss_weight);
+    o.get("top_k", c.action.top_k);
+    if (c.action.top_k < 1) o.fail("top_k", "must be >= 1");
+    o.finish();
+  } else if (c.task == Task::Aggregation) {
+    YamlSection o = s.child("aggregation");
+    std::vector<double> w(c.aggregation.class_weights.begin(), c.aggregation.class_weights.end());
+    o.get_list("class_weights", w, c.aggregation.class_weights.size());
+    for (size_t i = 0; i < w.size(); ++i) {
+      if (!(w[i] >= 0)) o.fail("class_weights", "weights must be >= 0");
+      c.aggregation.class_weights[i] = w[i];
+    }
+    o.get("history_noise", c.aggregation.history_noise);
+    if (!(c.aggregation.history_noise >= 0 && c.aggregation.history_noise <= 1))
+      o.fail("history_noise", "must be in [0, 1]");
+    o.finish();
+  } else {
+    YamlSection o = s.child("joint");
+    o.get("type_weight", c.joint.type_weight);
+    non_negative(o, "type_weight", c.joint.type_weight);
+    o.get("axis_weight", c.joint.axis_weight);
+    non_negative(o, "axis_weight", c.joint.axis_weight);
+    o.get("pivot_weight", c.joint.pivot_weight);
+    non_negative(o, "pivot_weight", c.joint.pivot_weight);
+    o.finish();
+  }
+  s.finish();
+
+  // Volume rotation by 90 degrees maps voxel centres onto voxel centres only on a grid centred on the Z axis.
+  if (c.augment.rotate_z && c.task != Task::Action) {
+    const models::VoxelGrid& g = c.models.get(c.task == Task::Joint ? models::NetKind::Joint
+                                                                    : models::NetKind::Aggregation).grid;
+    const float half = -g.extent / 2;
+    if (g.min[0] != half || g.min[1] != half)
+      s.fail("augment", "rotate_z on volumes needs a grid centred on the Z axis (min x = min y = -extent/2); set "
+                        "augment.rotate_z: false");
+  }
+  return c;
+}
+
+TrainConfig load_train_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read the training config (missing or unreadable file)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_train_config(ss.str(), path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace sfa::train

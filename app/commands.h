@@ -10,4 +10,5 @@ void add_objects_command(CLI::App& app);  // datagen/cli/objects_cli.cpp: proced
 void add_inspect_command(CLI::App& app);  // datagen/cli/inspect_cli.cpp: PNG of an object at three joint states
 void add_datagen_command(CLI::App& app);  // datagen/cli/datagen_cli.cpp: episodes -> HDF5 dataset
 void add_dataset_command(CLI::App& app);  // datagen/cli/dataset_cli.cpp: dataset info / check
+void add_train_command(CLI::App& app);  // train/train_cli.cpp: sfa train action|aggregation|joint
 }  // namespace sfa

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   sfa::add_inspect_command(app);
   sfa::add_datagen_command(app);
   sfa::add_dataset_command(app);
+  sfa::add_train_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -5,6 +5,7 @@
 #   scripts/bench.sh conv3d    Conv3d 3x3x3 fwd+bwd, batch 1, 48^3 and 96^3, 21->16 and 32->32, vs PyTorch
 #   scripts/bench.sh observe   4 views 256x256 render + fusion + normals + FPS + voxels of a 3-part object (obs/s)
 #   scripts/bench.sh datagen   sfa datagen runs with the cpu-small and paper presets: steps/s and MB per episode
+#   scripts/bench.sh train     training step (fwd+bwd+AdamW) samples/s per net, cpu-small vs PyTorch, and paper
 #   scripts/bench.sh all       every benchmark below
 # Builds build/bench/* first (Release, -O3 -march=native). Threads: SFA_THREADS (default 2).
 set -euo pipefail
@@ -79,12 +80,39 @@ run_datagen() {
   "$bdir"/bench/bench_datagen --configs configs/datagen --threads "$THREADS"
 }
 
+# One training step (forward + the trainer's loss + backward + AdamW) per net in sfa (bench/bench_train.cpp) and in
+# PyTorch (bench/torch_train.py, same architecture from the same preset YAML, same batch), same threads. The
+# cpu-small preset is compared with PyTorch; the paper preset is timed in sfa only (PyTorch's plain kNN and the
+# 96^3 U-Net would take minutes per step). The comment line gives process-CPU rates, steadier under load.
+run_train() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build} net sfa torch reps
+  cmake --build "$bdir" -j 2 --target bench_train >/dev/null
+  for net in hold push aggregation joint; do
+    sfa=$("$bdir"/bench/bench_train --net "$net" --preset configs/models/cpu-small.yaml --reps 5 --threads "$THREADS" |
+          grep '^sfa_samples_per_s=')
+    torch=$(/usr/bin/python3 bench/torch_train.py --net "$net" --preset configs/models/cpu-small.yaml --reps 5 \
+            --threads "$THREADS" | grep '^torch_samples_per_s=')
+    awk -v n="train-$net-cpu-small" -v a="$sfa" -v b="$torch" 'BEGIN {
+      split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa, cpu, rss at 2 4 6; y: torch, cpu, rss at 2 4 6
+      printf "BENCH %s sfa_samples_per_s=%s torch_samples_per_s=%s speedup=%.2f peak_rss_mb=%s\n", n, x[2], y[2], x[2] / y[2], x[6];
+      printf "# %s cpu: sfa_cpu_samples_per_s=%s torch_cpu_samples_per_s=%s cpu_speedup=%.2f torch_peak_rss_mb=%s\n", n, x[4], y[4], x[4] / y[4], y[6] }'
+  done
+  for net in hold push aggregation joint; do
+    case "$net" in aggregation|joint) reps=1 ;; *) reps=3 ;; esac  # a 96^3 U-Net step takes long
+    sfa=$("$bdir"/bench/bench_train --net "$net" --preset configs/models/paper.yaml --batch 1 --reps "$reps" \
+          --threads "$THREADS" | grep '^sfa_samples_per_s=')
+    awk -v n="train-$net-paper" -v a="$sfa" 'BEGIN { split(a, x, /[ =]/);
+      printf "BENCH %s sfa_samples_per_s=%s torch_samples_per_s=n/a speedup=n/a peak_rss_mb=%s\n", n, x[2], x[6] }'
+  done
+}
+
 case "${1:-}" in
   gemm) run_gemm ;;
   pt) run_pt ;;
   conv3d) run_conv3d ;;
+  train) run_train ;;
   observe) run_observe ;;
   datagen) run_datagen ;;
-  all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen ;;
-  *) sed -n '2,10p' "$0"; exit 2 ;;
+  all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen; run_train ;;
+  *) sed -n '2,11p' "$0"; exit 2 ;;
 esac

@@ -33,6 +33,8 @@ foreach(dir ${suite_dirs})
       list(APPEND libs sfa_datagen_observe)
     elseif(part STREQUAL "sim")  # pushes procedural objects too
       list(APPEND libs sfa_datagen_procedural)
+    elseif(part STREQUAL "procedural")  # its interpenetration test uses Bullet's GJK (Bullet comes with sim)
+      list(APPEND libs sfa_datagen_sim)
     endif()
     list(APPEND libs sfa_datagen_objects)
   else()

@@ -78,7 +78,10 @@ std::string urdf_text(const Blueprint& bp) {
     if (i != 0) o << "\t\t<axis xyz=\"" << vec(l.axis) << "\"/>\n";
     o << "\t\t<child link=\"link_" << li << "\"/>\n\t\t<parent link=\""
       << (i == 0 ? std::string("base") : "link_" + std::to_string(urdf_index(bp, 0))) << "\"/>\n";
-    if (i != 0) o << "\t\t<limit lower=\"" << num(l.lower) << "\" upper=\"" << num(l.upper) << "\"/>\n";
+    // effort/velocity are required by the URDF spec (urdfdom's check_urdf rejects a limit without effort); real
+    // PartNet-Mobility files omit them. sfa's simulator uses its own force and damping settings, not these.
+    if (i != 0)
+      o << "\t\t<limit lower=\"" << num(l.lower) << "\" upper=\"" << num(l.upper) << "\" effort=\"100\" velocity=\"1\"/>\n";
     o << "\t</joint>\n";
   }
   o << "</robot>\n";

@@ -20,7 +20,7 @@ foreach(src ${bench_srcs})
   else()
     set(libs sfa_infer sfa_train sfa_models sfa_datagen sfa_nn sfa_tensor)
   endif()
-  add_executable(${name} ${src})
+  add_executable(${name} EXCLUDE_FROM_ALL ${src})  # built on demand by scripts/bench.sh
   target_link_libraries(${name} PRIVATE ${libs})
   if(name STREQUAL "bench_gemm")
     target_include_directories(${name} SYSTEM PRIVATE ${OPENBLAS_INCLUDE_DIR})

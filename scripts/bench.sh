@@ -17,8 +17,8 @@ export OMP_NUM_THREADS=$THREADS OMP_WAIT_POLICY=PASSIVE
 
 run_gemm() {
   cmake --build build -j 2 --target bench_gemm >/dev/null
-  # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are unset for the reference only (bench_gemm unsets them before it
-  # loads OpenBLAS's kernels? no: OpenBLAS reads them at load time, so unset them for this process only).
+  # OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE pin OpenBLAS to an older kernel on this machine; they are unset for
+  # this process only (only the OpenBLAS reference reads them). bench_gemm prints the kernel OpenBLAS chose.
   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE OPENBLAS_NUM_THREADS=$THREADS OPENBLAS_VERBOSE=2 \
     build/bench/bench_gemm --threads "$THREADS"
 }
@@ -88,9 +88,9 @@ run_train() {
   local bdir=${SFA_BENCH_BUILD_DIR:-build} net sfa torch reps
   cmake --build "$bdir" -j 2 --target bench_train >/dev/null
   for net in hold push aggregation joint; do
-    sfa=$("$bdir"/bench/bench_train --net "$net" --preset configs/models/cpu-small.yaml --reps 5 --threads "$THREADS" |
+    sfa=$("$bdir"/bench/bench_train --net "$net" --preset configs/models/cpu-small.yaml --reps 3 --threads "$THREADS" |
           grep '^sfa_samples_per_s=')
-    torch=$(/usr/bin/python3 bench/torch_train.py --net "$net" --preset configs/models/cpu-small.yaml --reps 5 \
+    torch=$(/usr/bin/python3 bench/torch_train.py --net "$net" --preset configs/models/cpu-small.yaml --reps 3 \
             --threads "$THREADS" | grep '^torch_samples_per_s=')
     awk -v n="train-$net-cpu-small" -v a="$sfa" -v b="$torch" 'BEGIN {
       split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa, cpu, rss at 2 4 6; y: torch, cpu, rss at 2 4 6

@@ -46,5 +46,7 @@ foreach(dir ${suite_dirs})
   if(NOT folder MATCHES "^(tensor|nn|datagen_)")
     add_dependencies(test_${folder} sfa)
   endif()
-  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  # Passive OpenMP waits: spinning threads make small ops 15-30x slower when the cores are shared (SPEC §9).
+  gtest_discover_tests(test_${folder} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "OMP_WAIT_POLICY=PASSIVE")
 endforeach()

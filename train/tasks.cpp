@@ -67,7 +67,8 @@ class ActionTask : public TrainTask {
       // "Moves" = the hold label is 0, the dataset's own |flow| >= epsilon test.
       double still = INFINITY;
       for (int64_t i = begin; i < end; ++i)
-        if (labels[i] < 0.5f) still = std::min(still, static_cast<double>(std::hypot(gt[3 * i], gt[3 * i + 1], gt[3 * i + 2])));
+        if (labels[i] < 0.5f)
+          still = std::min(still, static_cast<double>(std::hypot(gt[3 * i], gt[3 * i + 1], gt[3 * i + 2])));
       const PushOutcome o = best_push(flow + 3 * begin, gt + 3 * begin, n, std::isfinite(still) ? still : 1e30);
       table.add("push_angle_deg", o.angle_deg);
       table.add("push_on_moving", o.on_moving_point ? 1.0 : 0.0);

@@ -27,7 +27,7 @@ void add_train_command(CLI::App& app) {
     sub->add_option("--out", opts->out_dir, "Run folder: checkpoint, log.csv, curves.png, <net>.h5")->required();
     sub->add_option("--seed", *seed, "Seed (overrides the config's seed)")->check(CLI::NonNegativeNumber);
     sub->add_flag("--resume", opts->resume, "Continue from the run folder's last checkpoint");
-    sub->add_option("--export", opts->export_dir, "Also write the inference checkpoints <dir>/<net>.h5 here");
+    sub->add_option("--export", opts->export_dir, "Also write the inference checkpoints: a folder gets <net>.h5 per net; for aggregation/joint a .h5 path is the file");
     sub->add_option("--stop-after", opts->stop_after_steps,
                     "Stop after this many steps in total, with a checkpoint (continue with --resume)")
         ->check(CLI::NonNegativeNumber);

@@ -207,7 +207,16 @@ TrainResult run_training(const TrainOptions& o) {
   const std::vector<SampleRef> samples = list_samples(*train_reader, cfg.task, cfg.max_train_samples);
   const std::vector<SampleRef> val_samples = list_samples(*val_reader, cfg.task, cfg.max_val_samples);
   fs::create_directories(out);
-  if (!o.export_dir.empty()) fs::create_directories(o.export_dir);
+  // --export: a folder (<dir>/<net>.h5 per net), or for the one-net tasks the file itself (weights/joint.h5).
+  const bool export_file = fs::path(o.export_dir).extension() == ".h5";
+  if (export_file && cfg.task == Task::Action)
+    throw std::invalid_argument("--export " + o.export_dir +
+                                ": the action task trains two nets (hold, push); give a folder, it gets hold.h5 and "
+                                "push.h5");
+  if (!o.export_dir.empty()) {
+    const fs::path dir = export_file ? fs::path(o.export_dir).parent_path() : fs::path(o.export_dir);
+    if (!dir.empty()) fs::create_directories(dir);
+  }
 
   nn::Rng init_rng(derive_seed(seed, kInitStream));
   std::unique_ptr<TrainTask> task = make_task(cfg, init_rng);
@@ -321,7 +330,8 @@ TrainResult run_training(const TrainOptions& o) {
       models::save_model(path, *net);
       result.exported.push_back(path);
       if (!o.export_dir.empty()) {
-        const std::string exported = (fs::path(o.export_dir) / (name + ".h5")).string();
+        const std::string exported =
+            export_file ? o.export_dir : (fs::path(o.export_dir) / (name + ".h5")).string();
         models::save_model(exported, *net);
         result.exported.push_back(exported);
       }

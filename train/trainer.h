@@ -27,7 +27,7 @@ struct TrainOptions {
   std::string out_dir;
   std::optional<uint64_t> seed;  // overrides the config's seed
   bool resume = false;
-  std::string export_dir;        // empty = no export
+  std::string export_dir;        // empty = no export; a folder (<net>.h5 each) or, one-net tasks, a .h5 file
   int64_t stop_after_steps = 0;  // > 0: stop (with a checkpoint) once this many steps are done in total
   bool progress = true;          // progress bar on stderr
 };

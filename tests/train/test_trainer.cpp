@@ -173,13 +173,13 @@ TEST_F(TrainerTest, AggregationLossFalls) {
       "agg_long.yaml", config_text("aggregation", "aggregation:\n  history_noise: 0.05\n").replace(
                            config_text("aggregation").find("epochs: 2"), 9, "epochs: 6"));
   TrainOptions o = options(Task::Aggregation, cfg, "agg");
-  o.export_dir = (root_ / "weights").string();
+  o.export_dir = (root_ / "weights" / "agg_net.h5").string();  // a one-net task may name the file
   const TrainResult r = run_training(o);
   ASSERT_EQ(r.step_losses.size(), 24u);
   const double first = (r.step_losses[0] + r.step_losses[1]) / 2;
   const double last = (r.step_losses[22] + r.step_losses[23]) / 2;
   EXPECT_LT(last, 0.7 * first) << "first " << first << " last " << last;
-  EXPECT_TRUE(fs::is_regular_file(root_ / "weights" / "aggregation.h5"));
+  EXPECT_NO_THROW(models::load_model_as<models::AggregationNet>((root_ / "weights" / "agg_net.h5").string()));
   double iou = -1;
   for (const auto& [name, value] : r.last_validation)
     if (name == "part_iou") iou = value;
@@ -190,7 +190,12 @@ TEST_F(TrainerTest, ActionTrainerRunsAndLogsItsMetrics) {
   std::string text = config_text("action", "action:\n  hold_pos_weight: 1.0\n  top_k: 16\n");
   text.replace(text.find("epochs: 2"), 9, "epochs: 3");
   const std::string cfg = write_config("action.yaml", text);
-  const TrainResult r = run_training(options(Task::Action, cfg, "action"));
+  TrainOptions file_export = options(Task::Action, cfg, "action_file");
+  file_export.export_dir = (root_ / "weights" / "action.h5").string();
+  EXPECT_NE(error_of([&] { run_training(file_export); }).find("two nets"), std::string::npos);
+  TrainOptions o = options(Task::Action, cfg, "action");
+  o.export_dir = (root_ / "action_weights").string();
+  const TrainResult r = run_training(o);
   ASSERT_EQ(r.step_losses.size(), 12u);  // 4 episodes x 2 steps, batches of 2, 3 epochs
   EXPECT_LT((r.step_losses[10] + r.step_losses[11]) / 2, (r.step_losses[0] + r.step_losses[1]) / 2);
   std::map<std::string, double> v(r.last_validation.begin(), r.last_validation.end());
@@ -200,6 +205,8 @@ TEST_F(TrainerTest, ActionTrainerRunsAndLogsItsMetrics) {
   ASSERT_TRUE(v.count("push_angle_deg"));
   EXPECT_TRUE(fs::is_regular_file(root_ / "action" / "hold.h5"));
   EXPECT_TRUE(fs::is_regular_file(root_ / "action" / "push.h5"));
+  EXPECT_NO_THROW(models::load_model_as<models::HoldNet>((root_ / "action_weights" / "hold.h5").string()));
+  EXPECT_NO_THROW(models::load_model_as<models::PushNet>((root_ / "action_weights" / "push.h5").string()));
 }
 
 TEST_F(TrainerTest, CommandReportsBadInput) {

@@ -12,7 +12,17 @@ namespace sfa::train {
 
 namespace ds = datagen::dataset;
 
+std::mutex& hdf5_mutex() {
+  static std::mutex m;
+  return m;
+}
+
 namespace {
+
+ds::StepRecord read_step(const ds::DatasetReader& reader, int episode, int step) {
+  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  return reader.read_step(episode, step);
+}
 
 std::string where(const ds::DatasetReader& r, const SampleRef& ref) {
   return r.path() + ": episode " + r.episode_name(ref.episode) + " step " + std::to_string(ref.step);
@@ -21,7 +31,7 @@ std::string where(const ds::DatasetReader& r, const SampleRef& ref) {
 void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec, const SampleRef& ref, nn::Rng& rng,
                          std::vector<models::PointInput>& hold_in, std::vector<models::PointInput>& push_in,
                          std::vector<float>& hold_target, std::vector<float>& flow_target) {
-  ds::StepRecord s = reader.read_step(ref.episode, ref.step);
+  ds::StepRecord s = read_step(reader, ref.episode, ref.step);
   const size_t n = static_cast<size_t>(reader.header().num_points);
   const PointAugment aug = draw_point_augment(spec.config->augment, spec.augment, rng);
   augment_points(aug, s.points, {s.flow.data()}, n, rng);
@@ -108,8 +118,8 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     std::vector<Tensor> inputs, targets;
     for (size_t i = 0; i < refs.size(); ++i) {
       nn::Rng rng = rng_of(i);
-      const ds::StepRecord prev = reader.read_step(refs[i].episode, refs[i].step - 1);
-      const ds::StepRecord cur = reader.read_step(refs[i].episode, refs[i].step);
+      const ds::StepRecord prev = read_step(reader, refs[i].episode, refs[i].step - 1);
+      const ds::StepRecord cur = read_step(reader, refs[i].episode, refs[i].step);
       const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
       const ds::SparseVolume hp = augment_volume(aug, prev.history), ht = augment_volume(aug, cur.history);
       const Tensor h_prev = noisy_history(models::densify_labels_ijk(hp.ijk, hp.labels, v),
@@ -132,8 +142,8 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
   const float size = spec.grid.voxel_size();
   for (int64_t s = 0; s < B; ++s) {
     nn::Rng rng = rng_of(static_cast<size_t>(s));
-    const ds::StepRecord prev = reader.read_step(refs[s].episode, refs[s].step - 1);
-    const ds::StepRecord cur = reader.read_step(refs[s].episode, refs[s].step);
+    const ds::StepRecord prev = read_step(reader, refs[s].episode, refs[s].step - 1);
+    const ds::StepRecord cur = read_step(reader, refs[s].episode, refs[s].step);
     const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
     inputs.push_back(models::make_joint_input(dense_features(augment_volume(aug, prev.voxels)),
                                               dense_features(augment_volume(aug, cur.voxels))));

@@ -8,6 +8,7 @@
 // its place in the epoch's order, so a batch depends only on (config, seed, epoch, position).
 #pragma once
 #include <memory>
+#include <mutex>
 #include <vector>
 
 #include "datagen/dataset/reader.h"
@@ -19,6 +20,10 @@
 #include "train/train_config.h"
 
 namespace sfa::train {
+
+// HDF5 is built without thread safety: every HDF5 call of the trainer (dataset reads in the loader thread,
+// checkpoint writes in the main thread) holds this lock.
+std::mutex& hdf5_mutex();
 
 struct Batch {
   virtual ~Batch() = default;

@@ -248,6 +248,7 @@ TrainResult run_training(const TrainOptions& o) {
     nn::CheckpointMeta meta;
     meta.config = state_yaml(cfg, seed, validated);
     meta.train_step = step;
+    std::lock_guard<std::mutex> lock(hdf5_mutex());  // the loader thread may be reading the dataset
     nn::save_checkpoint(ckpt, nets, meta, opt.get());
   };
   auto curves = [&] {

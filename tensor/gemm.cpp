@@ -133,10 +133,15 @@ void gemm_blocked(bool ta, bool tb, int64_t M, int64_t N, int64_t K, const float
       for (int64_t i = 0; i < M; ++i) std::fill(C + i * ldc, C + i * ldc + N, 0.f);
     return;
   }
-  // Rows of C per thread, rounded to whole register tiles, at most MC_MAX per packed block.
-  const int64_t per_thread = ((M + threads - 1) / threads + MR - 1) / MR * MR;
-  const int64_t mc_blk = std::min(MC_MAX, per_thread);
-  const int64_t n_blocks_m = (M + mc_blk - 1) / mc_blk;
+  // Row blocks of at most MC_MAX rows, their count a multiple of the thread count so the threads get equal
+  // work (512 rows on 2 threads: 4 × 128, not 192 + 192 + 128), each rounded up to whole register tiles.
+  int64_t n_blocks_m = (M + MC_MAX - 1) / MC_MAX;
+  n_blocks_m = (n_blocks_m + threads - 1) / threads * threads;
+  const int64_t mc_blk = ((M + n_blocks_m - 1) / n_blocks_m + MR - 1) / MR * MR;
+  n_blocks_m = (M + mc_blk - 1) / mc_blk;
+  // Equal k blocks too (K = 512: 256 + 256 rather than 384 + 128), the packed panels staying ≤ KC deep.
+  const int64_t k_blocks = (K + KC - 1) / KC;
+  const int64_t kc_blk = (K + k_blocks - 1) / k_blocks;
   static thread_local Scratch b_scratch;  // owned by the calling thread, shared with its workers
   float* pb = b_scratch.get(size_t(KC) * ((std::min(NC, N) + NR - 1) / NR * NR));
 
@@ -147,8 +152,8 @@ void gemm_blocked(bool ta, bool tb, int64_t M, int64_t N, int64_t K, const float
     for (int64_t jc = 0; jc < N; jc += NC) {
       const int64_t nc = std::min(NC, N - jc);
       const int64_t panels = (nc + NR - 1) / NR;
-      for (int64_t pc = 0; pc < K; pc += KC) {
-        const int64_t kc = std::min(KC, K - pc);
+      for (int64_t pc = 0; pc < K; pc += kc_blk) {
+        const int64_t kc = std::min(kc_blk, K - pc);
         const bool acc = accumulate || pc > 0;
 #pragma omp for schedule(static)
         for (int64_t q = 0; q < panels; ++q) pack_b_panel(B, ldb, tb, pc, kc, jc + q * NR, jc + nc, pb + q * NR * kc);

@@ -46,35 +46,53 @@ std::vector<Tensor> op_inputs(const Tensor& x, const Tensor& w, const Tensor& bi
   return in;
 }
 
-}  // namespace
+// The kernels of one convolution kind: Conv3d and ConvTranspose3d share the op below.
+struct ConvKernels {
+  template <class T, class G> static void forward(const G& g, const T* x, const T* w, const T* b, T* y) {
+    kernels::conv3d_forward<T>(g, x, w, b, y);
+  }
+  template <class T, class G> static void backward_input(const G& g, const T* gy, const T* w, T* gx) {
+    kernels::conv3d_backward_input<T>(g, gy, w, gx);
+  }
+  template <class T, class G> static void backward_weight(const G& g, const T* x, const T* gy, T* gw, T* gb) {
+    kernels::conv3d_backward_weight<T>(g, x, gy, gw, gb);
+  }
+};
+struct ConvTransposeKernels {
+  template <class T, class G> static void forward(const G& g, const T* x, const T* w, const T* b, T* y) {
+    kernels::conv_transpose3d_forward<T>(g, x, w, b, y);
+  }
+  template <class T, class G> static void backward_input(const G& g, const T* gy, const T* w, T* gx) {
+    kernels::conv_transpose3d_backward_input<T>(g, gy, w, gx);
+  }
+  template <class T, class G> static void backward_weight(const G& g, const T* x, const T* gy, T* gw, T* gb) {
+    kernels::conv_transpose3d_backward_weight<T>(g, x, gy, gw, gb);
+  }
+};
 
-Tensor conv3d(const Tensor& x, const Tensor& weight, const Tensor& bias, int64_t stride, int64_t padding,
-              const std::string& layer) {
-  check_input5(layer, x);
-  const int64_t cout = check_weight(layer, x, weight, bias, 1, 0);
-  const auto g = kernels::Conv3dGeometry::make(layer, x.size(0), x.size(1), cout, x.size(2), x.size(3), x.size(4),
-                                               weight.size(2), stride, padding);
+// Forward through K's kernels, then one node whose backward computes only the gradients that are wanted.
+template <class K, class Geometry>
+Tensor conv_op(const char* name, const Geometry& g, const Tensor& x, const Tensor& weight, const Tensor& bias) {
   Tensor y = Tensor::empty({g.batch, g.out_channels, g.out_d, g.out_h, g.out_w}, x.dtype());
-  dispatch_float(x.dtype(), "conv3d", [&](auto tag) {
+  dispatch_float(x.dtype(), name, [&](auto tag) {
     using T = decltype(tag);
-    kernels::conv3d_forward<T>(g, x.data<T>(), weight.data<T>(), bias.defined() ? bias.data<T>() : nullptr,
-                               y.data<T>());
+    K::template forward<T>(g, x.data<T>(), weight.data<T>(), bias.defined() ? bias.data<T>() : nullptr,
+                           y.data<T>());
   });
   const bool want_x = x.requires_grad(), want_w = weight.requires_grad(), has_b = bias.defined();
   const bool want_b = has_b && bias.requires_grad();
-  return record_op("conv3d", y, op_inputs(x, weight, bias), [=](const Tensor& gy) {
+  return record_op(name, y, op_inputs(x, weight, bias), [=](const Tensor& gy) {
     Tensor gx, gw, gb;
-    dispatch_float(gy.dtype(), "conv3d backward", [&](auto tag) {
+    dispatch_float(gy.dtype(), name, [&](auto tag) {
       using T = decltype(tag);
       if (want_x) {
         gx = Tensor::empty(x.shape(), x.dtype());
-        kernels::conv3d_backward_input<T>(g, gy.data<T>(), weight.data<T>(), gx.data<T>());
+        K::template backward_input<T>(g, gy.data<T>(), weight.data<T>(), gx.data<T>());
       }
       if (want_w || want_b) {
         gw = Tensor::empty(weight.shape(), x.dtype());
         if (has_b) gb = Tensor::empty({g.out_channels}, x.dtype());
-        kernels::conv3d_backward_weight<T>(g, x.data<T>(), gy.data<T>(), gw.data<T>(),
-                                           has_b ? gb.data<T>() : nullptr);
+        K::template backward_weight<T>(g, x.data<T>(), gy.data<T>(), gw.data<T>(), has_b ? gb.data<T>() : nullptr);
       }
     });
     std::vector<Tensor> grads{gx, want_w ? gw : Tensor()};
@@ -83,39 +101,24 @@ Tensor conv3d(const Tensor& x, const Tensor& weight, const Tensor& bias, int64_t
   });
 }
 
+}  // namespace
+
+Tensor conv3d(const Tensor& x, const Tensor& weight, const Tensor& bias, int64_t stride, int64_t padding,
+              const std::string& layer) {
+  check_input5(layer, x);
+  const int64_t cout = check_weight(layer, x, weight, bias, 1, 0);
+  const auto g = kernels::Conv3dGeometry::make(layer, x.size(0), x.size(1), cout, x.size(2), x.size(3), x.size(4),
+                                               weight.size(2), stride, padding);
+  return conv_op<ConvKernels>("conv3d", g, x, weight, bias);
+}
+
 Tensor conv_transpose3d(const Tensor& x, const Tensor& weight, const Tensor& bias, int64_t stride, int64_t padding,
                         int64_t output_padding, const std::string& layer) {
   check_input5(layer, x);
   const int64_t cout = check_weight(layer, x, weight, bias, 0, 1);
   const auto g = kernels::ConvTranspose3dGeometry::make(layer, x.size(0), x.size(1), cout, x.size(2), x.size(3),
                                                         x.size(4), weight.size(2), stride, padding, output_padding);
-  Tensor y = Tensor::empty({g.batch, g.out_channels, g.out_d, g.out_h, g.out_w}, x.dtype());
-  dispatch_float(x.dtype(), "conv_transpose3d", [&](auto tag) {
-    using T = decltype(tag);
-    kernels::conv_transpose3d_forward<T>(g, x.data<T>(), weight.data<T>(),
-                                         bias.defined() ? bias.data<T>() : nullptr, y.data<T>());
-  });
-  const bool want_x = x.requires_grad(), want_w = weight.requires_grad(), has_b = bias.defined();
-  const bool want_b = has_b && bias.requires_grad();
-  return record_op("conv_transpose3d", y, op_inputs(x, weight, bias), [=](const Tensor& gy) {
-    Tensor gx, gw, gb;
-    dispatch_float(gy.dtype(), "conv_transpose3d backward", [&](auto tag) {
-      using T = decltype(tag);
-      if (want_x) {
-        gx = Tensor::empty(x.shape(), x.dtype());
-        kernels::conv_transpose3d_backward_input<T>(g, gy.data<T>(), weight.data<T>(), gx.data<T>());
-      }
-      if (want_w || want_b) {
-        gw = Tensor::empty(weight.shape(), x.dtype());
-        if (has_b) gb = Tensor::empty({g.out_channels}, x.dtype());
-        kernels::conv_transpose3d_backward_weight<T>(g, x.data<T>(), gy.data<T>(), gw.data<T>(),
-                                                     has_b ? gb.data<T>() : nullptr);
-      }
-    });
-    std::vector<Tensor> grads{gx, want_w ? gw : Tensor()};
-    if (has_b) grads.push_back(want_b ? gb : Tensor());
-    return grads;
-  });
+  return conv_op<ConvTransposeKernels>("conv_transpose3d", g, x, weight, bias);
 }
 
 Tensor max_pool3d(const Tensor& x, int64_t kernel, int64_t stride, const std::string& layer) {

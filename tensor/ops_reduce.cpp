@@ -188,12 +188,12 @@ Tensor max(const Tensor& x, int dim, bool keepdim) { return extremum_op("max", x
 Tensor min(const Tensor& x, int dim, bool keepdim) { return extremum_op("min", x, dim, keepdim, -1); }
 Tensor argmax(const Tensor& x, int dim, bool keepdim) { return extremum_dim("argmax", x, dim, keepdim, +1).second; }
 
-Tensor softmax(const Tensor& x, int dim_in) {
-  check_defined("softmax", x);
-  const int dim = normalize_dim("softmax", dim_in, x.dim());
+namespace {
+// softmax (log_space = false) or log_softmax (true) over `dim`: per row the max, then Σ exp(x − max) in double.
+Tensor softmax_forward(const char* op, const Tensor& x, int dim, bool log_space) {
   const Around a = around(x.shape(), dim);
   Tensor out = Tensor::empty(x.shape(), x.dtype());
-  dispatch_float(x.dtype(), "softmax", [&](auto tag) {
+  dispatch_float(x.dtype(), op, [&](auto tag) {
     using T = decltype(tag);
     const T* px = x.data<T>();
     T* po = out.data<T>();
@@ -203,11 +203,28 @@ Tensor softmax(const Tensor& x, int dim_in) {
         T m = -std::numeric_limits<T>::infinity();
         for (int64_t d = 0; d < a.D; ++d) m = std::max(m, px[base + d * a.inner]);
         double s = 0;
-        for (int64_t d = 0; d < a.D; ++d) s += (po[base + d * a.inner] = std::exp(px[base + d * a.inner] - m));
-        for (int64_t d = 0; d < a.D; ++d) po[base + d * a.inner] = (T)(po[base + d * a.inner] / s);
+        for (int64_t d = 0; d < a.D; ++d) {
+          const T ex = std::exp(px[base + d * a.inner] - m);
+          if (!log_space) po[base + d * a.inner] = ex;
+          s += ex;
+        }
+        if (log_space) {
+          const T lse = (T)(m + std::log(s));
+          for (int64_t d = 0; d < a.D; ++d) po[base + d * a.inner] = px[base + d * a.inner] - lse;
+        } else {
+          for (int64_t d = 0; d < a.D; ++d) po[base + d * a.inner] = (T)(po[base + d * a.inner] / s);
+        }
       }
     });
   });
+  return out;
+}
+}  // namespace
+
+Tensor softmax(const Tensor& x, int dim_in) {
+  check_defined("softmax", x);
+  const int dim = normalize_dim("softmax", dim_in, x.dim());
+  Tensor out = softmax_forward("softmax", x, dim, false);
   if (!needs_graph({&x})) return out;
   Tensor od = out.detach();
   return record_op("softmax", out, {x}, [od, dim](const Tensor& g) {
@@ -220,24 +237,7 @@ Tensor softmax(const Tensor& x, int dim_in) {
 Tensor log_softmax(const Tensor& x, int dim_in) {
   check_defined("log_softmax", x);
   const int dim = normalize_dim("log_softmax", dim_in, x.dim());
-  const Around a = around(x.shape(), dim);
-  Tensor out = Tensor::empty(x.shape(), x.dtype());
-  dispatch_float(x.dtype(), "log_softmax", [&](auto tag) {
-    using T = decltype(tag);
-    const T* px = x.data<T>();
-    T* po = out.data<T>();
-    parallel_for(a.outer * a.inner, 1024, [&](int64_t b, int64_t e) {
-      for (int64_t oi = b; oi < e; ++oi) {
-        const int64_t base = (oi / a.inner) * a.D * a.inner + oi % a.inner;
-        T m = -std::numeric_limits<T>::infinity();
-        for (int64_t d = 0; d < a.D; ++d) m = std::max(m, px[base + d * a.inner]);
-        double s = 0;
-        for (int64_t d = 0; d < a.D; ++d) s += std::exp((double)(px[base + d * a.inner] - m));
-        const T lse = (T)(m + std::log(s));
-        for (int64_t d = 0; d < a.D; ++d) po[base + d * a.inner] = px[base + d * a.inner] - lse;
-      }
-    });
-  });
+  Tensor out = softmax_forward("log_softmax", x, dim, true);
   if (!needs_graph({&x})) return out;
   Tensor od = out.detach();
   return record_op("log_softmax", out, {x}, [od, dim](const Tensor& g) {

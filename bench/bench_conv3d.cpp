@@ -1,6 +1,7 @@
 // Conv3d 3x3x3 (stride 1, padding 1, bias) forward + backward (grad input, grad weight, grad bias), batch 1, on the
 // sfa kernels (nn/kernels/conv3d.h, what the autograd op nn::conv3d runs). Prints one line
-// "sfa_s=<best wall seconds of one fwd+bwd> cpu_s=<best process CPU seconds> sfa_gflops=<at sfa_s> peak_rss_mb=..";
+// "sfa_s=<best wall seconds of one fwd+bwd> cpu_s=<best process CPU seconds> sfa_gflops=<at sfa_s> peak_rss_mb=..
+// checksum=.. forward_s=.. grad_input_s=.. grad_weight_s=.." (the last three: best time of each part alone);
 // scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line. FLOPs counted:
 // 3 x 2 x Cout x Cin x 27 x voxels (forward, grad input, grad weight; the bias sums are not counted).
 //   bench_conv3d --res 96 --cin 32 --cout 32 [--reps 3]
@@ -51,21 +52,31 @@ int main(int argc, char** argv) {
     clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
   };
-  double best = 1e30, best_cpu = 1e30;
+  double best = 1e30, best_cpu = 1e30, phase[3] = {1e30, 1e30, 1e30};
+  using clock = std::chrono::steady_clock;
+  auto secs = [](clock::time_point a, clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   for (int64_t r = 0; r < reps + 1; ++r) {  // first run warms caches and page-faults the buffers
     const double c0 = cpu_now();
-    const auto t0 = std::chrono::steady_clock::now();
+    const auto t0 = clock::now();
     k::conv3d_forward(g, x.data(), w.data(), b.data(), y.data());
+    const auto t1 = clock::now();
     k::conv3d_backward_input(g, gy.data(), w.data(), gx.data());
+    const auto t2 = clock::now();
     k::conv3d_backward_weight(g, x.data(), gy.data(), gw.data(), gb.data());
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto t3 = clock::now();
     const double cs = cpu_now() - c0;
-    if (r > 0) best = std::min(best, s), best_cpu = std::min(best_cpu, cs);
+    if (r > 0) {
+      best = std::min(best, secs(t0, t3)), best_cpu = std::min(best_cpu, cs);
+      phase[0] = std::min(phase[0], secs(t0, t1)), phase[1] = std::min(phase[1], secs(t1, t2));
+      phase[2] = std::min(phase[2], secs(t2, t3));
+    }
   }
   const double flops = 3.0 * 2.0 * cout * cin * 27.0 * g.out_spatial();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("sfa_s=%.4f cpu_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f checksum=%.6g\n", best, best_cpu,
-              flops / best * 1e-9, ru.ru_maxrss / 1024.0, static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]));
+  std::printf("sfa_s=%.4f cpu_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f checksum=%.6g forward_s=%.4f "
+              "grad_input_s=%.4f grad_weight_s=%.4f\n",
+              best, best_cpu, flops / best * 1e-9, ru.ru_maxrss / 1024.0,
+              static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]), phase[0], phase[1], phase[2]);
   return 0;
 }

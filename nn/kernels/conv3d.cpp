@@ -1,8 +1,15 @@
 #include "nn/kernels/conv3d.h"
 
+#include "nn/kernels/conv3d_direct.h"
+
+// GCC 12 flags the deliberately undefined pass-through register inside AVX-512 intrinsics that Eigen's packet
+// code inlines here (`__m512d __Y = __Y;` in avx512fintrin.h) as maybe-uninitialized: a known false positive.
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Core>
 #include <algorithm>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #ifdef _OPENMP
@@ -17,15 +24,9 @@ template <typename T>
 using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
 using Outer = Eigen::OuterStride<>;
 
-// Below this many multiply-adds a convolution runs on the calling thread: waking the team costs more, badly so
-// when other processes share the cores.
-constexpr int64_t kParallelWork = int64_t(1) << 22;
-int64_t conv_work(const Conv3dGeometry& g) {
-  return g.batch * g.out_spatial() * g.out_channels * g.in_channels * g.kernel_volume();
-}
 
 // Eigen single-threaded for the lifetime of the guard. Inside our OpenMP teams Eigen stays serial by itself, but a
-// small problem runs without a team (kParallelWork) and Eigen would then thread its GEMM with a different
+// small problem runs without a team (conv3d_runs_parallel) and Eigen would then thread its GEMM with a different
 // blocking, giving results that depend on the thread count. Restores "unset" (0: follow OpenMP) when Eigen had no
 // explicit setting, else the previous value.
 class EigenSerial {
@@ -197,7 +198,7 @@ void im2col_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bi
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
   const Eigen::Map<const ColMat<T>> wt(w, rows, g.out_channels);  // w[co][r] read as column-major rows x Cout
-#pragma omp parallel if (conv_work(g) > kParallelWork)
+#pragma omp parallel if (conv3d_runs_parallel(g))
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -226,7 +227,7 @@ void gather_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
   const Eigen::Map<const ColMat<T>> wgm(wg.data(), rows, g.in_channels);
   const int64_t tile = conv3d_tile_columns(rows);
   const int64_t tiles_per_image = (IS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
-#pragma omp parallel if (conv_work(g) > kParallelWork)
+#pragma omp parallel if (conv3d_runs_parallel(g))
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -248,7 +249,7 @@ void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T*
   // A fixed number of chunks (from the shape only) bounds the partial buffers and fixes the summation order.
   const int64_t n_chunks = std::min<int64_t>(n_tiles, 32);
   std::vector<T> partial(static_cast<size_t>(n_chunks * wn));
-#pragma omp parallel if (conv_work(g) > kParallelWork)
+#pragma omp parallel if (conv3d_runs_parallel(g))
   {
     T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
 #pragma omp for schedule(dynamic, 1)
@@ -279,27 +280,15 @@ void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T*
 // buffer at all. Positions with oh >= OH or ow >= OW are junk (computed, then dropped): (Hp*Wp)/(OH*OW) extra
 // work, 4% at 96^3 and 9% at 48^3, against the im2col copy they save.
 
-struct PaddedLayout {
-  int64_t dp, hp, wp, hwp, plane;  // plane: elements per channel, including the slack read by the last taps
-};
-
-PaddedLayout padded_layout(const Conv3dGeometry& g) {
-  PaddedLayout l;
-  l.dp = g.in_d + 2 * g.padding;
-  l.hp = g.in_h + 2 * g.padding;
-  l.wp = g.in_w + 2 * g.padding;
-  l.hwp = l.hp * l.wp;
-  l.plane = l.dp * l.hwp + (g.kernel - 1) * (l.wp + 1);
-  return l;
-}
-
 // Xp for all images: [N][C][plane], zero outside the copied interior. Every element is written once (no memset
 // followed by a copy); the buffer is slot 1 of the calling thread's scratch.
 template <typename T>
 const T* pad_input(const Conv3dGeometry& g, const PaddedLayout& l, const T* x) {
-  T* xp = thread_scratch<T>(static_cast<size_t>(g.batch * g.in_channels * l.plane), 1);
+  const int64_t used = g.batch * g.in_channels * l.plane;
+  T* xp = thread_scratch<T>(static_cast<size_t>(used + kPaddedTail), 1);
+  std::fill(xp + used, xp + used + kPaddedTail, T(0));
   const int64_t p = g.padding;
-#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
+#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
   for (int64_t nc = 0; nc < g.batch * g.in_channels; ++nc) {
     T* plane = xp + nc * l.plane;
     for (int64_t d = 0; d < l.dp; ++d) {
@@ -343,12 +332,15 @@ template <typename T>
 void implicit_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
   const PaddedLayout l = padded_layout(g);
   const T* xp = pad_input(g, l, x);
+  if constexpr (std::is_same_v<T, float>) {
+    if (conv3d_direct_available()) return conv3d_direct_forward(g, l, xp, w, bias, y);
+  }
   const std::vector<T> wk = weight_per_tap(g, w);
   const int64_t k = g.kernel, cin = g.in_channels, cout = g.out_channels;
   const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial();
   const int64_t QS = g.out_d * l.hwp, tile = implicit_tile(cout);
   const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
-#pragma omp parallel if (conv_work(g) > kParallelWork)
+#pragma omp parallel if (conv3d_runs_parallel(g))
   {
     T* acc = thread_scratch<T>(static_cast<size_t>(tile * cout));
 #pragma omp for schedule(dynamic, 1)
@@ -393,10 +385,13 @@ template <typename T>
 void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw) {
   const PaddedLayout l = padded_layout(g);
   const T* xp = pad_input(g, l, x);
+  if constexpr (std::is_same_v<T, float>) {
+    if (conv3d_direct_available() && g.kernel == 3) return conv3d_direct_backward_weight(g, l, xp, gy, gw);
+  }
   const int64_t k = g.kernel, kv = g.kernel_volume(), cin = g.in_channels, cout = g.out_channels;
   const int64_t OHW = g.out_h * g.out_w, OS = g.out_spatial(), QS = g.out_d * l.hwp;
   T* gy_ext = thread_scratch<T>(static_cast<size_t>(g.batch * cout * QS), 2);
-#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
+#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
   for (int64_t nc = 0; nc < g.batch * cout; ++nc)
     for (int64_t od = 0; od < g.out_d; ++od) {
       T* slice = gy_ext + nc * QS + od * l.hwp;
@@ -415,7 +410,7 @@ void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, 
   const int64_t tiles_per_image = (QS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
   const int64_t n_chunks = std::min<int64_t>(n_tiles, 32), wn = g.weight_numel();
   std::vector<T> partial(static_cast<size_t>(n_chunks * wn));  // per chunk: per tap a Cin x Cout block
-#pragma omp parallel for schedule(dynamic, 1) if (conv_work(g) > kParallelWork)
+#pragma omp parallel for schedule(dynamic, 1) if (conv3d_runs_parallel(g))
   for (int64_t c = 0; c < n_chunks; ++c) {
     T* part = partial.data() + c * wn;
     std::fill(part, part + wn, T(0));
@@ -446,14 +441,19 @@ void implicit_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, 
 template <typename T>
 void bias_gradient(const Conv3dGeometry& g, const T* gy, T* gb) {
   const int64_t OS = g.out_spatial();
-#pragma omp parallel for schedule(static) if (conv_work(g) > kParallelWork)
+#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
   for (int64_t co = 0; co < g.out_channels; ++co) {
-    double sum = 0;  // double: a 96^3 sum in float would lose digits
+    // double: a 96^3 sum in float would lose digits. Eight interleaved partial sums (p mod 8) break the add
+    // latency chain, which made a single running sum as slow as the whole grad-weight product at 48^3.
+    double lane[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int64_t n = 0; n < g.batch; ++n) {
       const T* src = gy + (n * g.out_channels + co) * OS;
-      for (int64_t p = 0; p < OS; ++p) sum += src[p];
+      int64_t p = 0;
+      for (; p + 8 <= OS; p += 8)
+        for (int j = 0; j < 8; ++j) lane[j] += static_cast<double>(src[p + j]);
+      for (; p < OS; ++p) lane[p % 8] += static_cast<double>(src[p]);
     }
-    gb[co] = static_cast<T>(sum);
+    gb[co] = static_cast<T>(((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7])));
   }
 }
 

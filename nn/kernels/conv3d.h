@@ -1,10 +1,11 @@
 // 3D convolution kernels on raw NCDHW buffers: forward, grad input, grad weight (+ grad bias).
 //
 // Cubic kernels only (k×k×k, same stride and padding on every axis), weight layout [Cout, Cin, k, k, k] as in
-// PyTorch. Implementation: tiled im2col + Eigen GEMM, parallel over tiles with OpenMP. A tile is a fixed run of
-// output (or, for grad input, input) positions of one image, so its column buffer is a few MB whatever the grid
-// size; the tile size depends only on the shapes, never on the thread count, so results are bit-identical for
-// any OMP_NUM_THREADS. Templated on the scalar: float for the product, double for finite-difference tests.
+// PyTorch. Stride 1 in float on AVX-512 runs the direct register-tiled kernels of conv3d_direct.h (grad input as
+// the forward of the flipped kernel); everything else (double, stride 2, no AVX-512) runs implicit-GEMM views or
+// tiled im2col + Eigen GEMM, parallel over tiles with OpenMP. No whole-grid column buffer is ever built; work
+// splits depend only on the shapes, never on the thread count, so results are bit-identical for any
+// OMP_NUM_THREADS. Templated on the scalar: float for the product, double for finite-difference tests.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -12,6 +12,12 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
 set(CMAKE_C_FLAGS_RELEASE "-O3 -march=native -DNDEBUG")
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# GCC 12 at -O3 -march=native flags the deliberately undefined pass-through register inside AVX-512 intrinsics
+# (`__m512 __Y = __Y;` in avx512fintrin.h, inlined through Eigen's packet code and our kernels) as
+# (maybe-)uninitialized: ~180 false positives that would bury real warnings.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-Wno-maybe-uninitialized)
+endif()
 
 option(SFA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SFA_BUILD_BENCH "Build the benchmarks (need OpenBLAS)" ON)

@@ -72,7 +72,10 @@ class BufferCache {
     if (const char* env = std::getenv("SFA_ALLOC_CACHE_MB")) limit_ = size_t(std::strtoull(env, nullptr, 10)) << 20;
   }
   static size_t round(size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
-  static void* aligned(size_t bytes) { return std::aligned_alloc(64, ((bytes + 63) / 64) * 64 ? ((bytes + 63) / 64) * 64 : 64); }
+  static void* aligned(size_t bytes) {
+    const size_t rounded = (bytes + 63) / 64 * 64;  // aligned_alloc wants a multiple of the alignment, > 0
+    return std::aligned_alloc(64, rounded > 0 ? rounded : 64);
+  }
   void release_all() {
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [k, v] : free_)

@@ -88,7 +88,7 @@ std::vector<int> farthest_point_sampling_fast(const std::vector<Eigen::Vector3f>
     for (int b = 0; b < blocks; ++b) {
       // Squared distance from the sample to the block's box bounds every point's distance from below.
       const Eigen::Vector3f gap = (box_lo[b] - c).cwiseMax(c - box_hi[b]).cwiseMax(0.0f);
-      if (gap.squaredNorm() < block_max[b] || b * kBlock <= current && current < (b + 1) * kBlock) {
+      if (gap.squaredNorm() < block_max[b] || (b * kBlock <= current && current < (b + 1) * kBlock)) {
         const int begin = b * kBlock, end = std::min(size, begin + kBlock);
         float block_best = -2.0f;
 #pragma omp simd reduction(max : block_best)

@@ -2,10 +2,6 @@
 
 #include "nn/kernels/conv3d_direct.h"
 
-// GCC 12 flags the deliberately undefined pass-through register inside AVX-512 intrinsics that Eigen's packet
-// code inlines here (`__m512d __Y = __Y;` in avx512fintrin.h) as maybe-uninitialized: a known false positive.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #include <Eigen/Core>
 #include <algorithm>
 #include <stdexcept>

@@ -6,10 +6,6 @@
 
 #if defined(__AVX512F__)
 #include <immintrin.h>
-// GCC 12 flags the deliberately undefined pass-through register inside the unmasked shuffle and load intrinsics
-// (`__m512 __Y = __Y;` in avx512fintrin.h) as maybe-uninitialized: a known false positive.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 namespace sfa::nn::kernels {

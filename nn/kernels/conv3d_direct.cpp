@@ -266,8 +266,8 @@ void conv3d_direct_backward_weight(const Conv3dGeometry& g, const PaddedLayout& 
           const int64_t ci = r / 9, kd = (r % 9) / 3, kh = r % 3;
           rows[r - r0] = xp + (n * cin + ci) * l.plane + kd * l.hwp + kh * l.wp;
         }
-        kWeightTiles[nv - 1][r1 - r0 - 1](rows, gyt + n * g.out_d * g.out_h * row_len + v0 * kLanes, cp, od0, od1, g.out_h, g.out_w,
-                                          l.hwp, l.wp, part + r0 * 3 * cp + v0 * kLanes);
+        kWeightTiles[nv - 1][r1 - r0 - 1](rows, gyt + n * g.out_d * g.out_h * row_len + v0 * kLanes, cp, od0, od1,
+                                          g.out_h, g.out_w, l.hwp, l.wp, part + r0 * 3 * cp + v0 * kLanes);
       }
     }
   }

@@ -4,8 +4,9 @@
 // - forward: one register tile = up to 8 output channels x up to 48 output voxels along one output row, summed
 //   over every input channel and kernel tap in registers and written once (no column buffer, no per-tap
 //   re-reading of a GEMM accumulator, which is what kept the im2col/GEMM path at a third of peak at 48^3);
-// - grad weight: one register tile = 2 output channels x the 9 (kh, kw) taps of one kd and one input channel,
-//   accumulated as 16-lane sums over a fixed slab of output planes, then reduced.
+// - grad weight (kernel 3): the output gradient is transposed once to channels-last; one register tile = up to 8
+//   input rows (ci, kd, kh) x 3 kw taps x 16 output channels (or 4 x 3 x 32, 2 x 3 x 48), fed by broadcasts of
+//   the input and a sliding window of gradient vectors, summed over a fixed slab of output planes.
 // Every output element is summed in an order fixed by the shapes, so results do not depend on the thread count.
 #pragma once
 #include <cstdint>

@@ -170,14 +170,15 @@ const WeightTile kWeightTiles[kVectors][8] = {
     {&weight_tile<1, 2>, &weight_tile<2, 2>, &weight_tile<3, 2>, &weight_tile<4, 2>},
     {&weight_tile<1, 3>, &weight_tile<2, 3>}};
 
-// A buffer kept by the calling thread between calls (a fresh 100 MB vector per call would page-fault).
-float* kept_buffer(size_t n) {
-  thread_local std::vector<float> b;
-  if (b.size() < n) {
-    b = std::vector<float>();
-    b.resize(n);
+// Buffers kept by the calling thread between calls (a fresh 100 MB vector per call would page-fault and be
+// zero-filled on one thread). Slot 0: the channels-last gradient, slot 1: the chunk partial sums.
+float* kept_buffer(size_t n, int slot) {
+  thread_local std::vector<float> b[2];
+  if (b[slot].size() < n) {
+    b[slot] = std::vector<float>();
+    b[slot].resize(n);
   }
-  return b.data();
+  return b[slot].data();
 }
 
 }  // namespace
@@ -226,7 +227,7 @@ void conv3d_direct_backward_weight(const Conv3dGeometry& g, const PaddedLayout& 
   const int64_t cp = (cout + kLanes - 1) / kLanes * kLanes, n_vec = cp / kLanes, n_rows = cin * 9;
   // gyT [N][OD][OH][OW + 2][cp]: channels-last, zero channels past cout and 2 zero voxels after each row.
   const int64_t row_len = (g.out_w + 2) * cp, n_rows_out = g.batch * g.out_d * g.out_h;
-  float* gyt = kept_buffer(static_cast<size_t>(n_rows_out * row_len));
+  float* gyt = kept_buffer(static_cast<size_t>(n_rows_out * row_len), 0);
 #pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
   for (int64_t row = 0; row < n_rows_out; ++row) {
     const int64_t n = row / (g.out_d * g.out_h), q0 = (row % (g.out_d * g.out_h)) * g.out_w;
@@ -251,11 +252,12 @@ void conv3d_direct_backward_weight(const Conv3dGeometry& g, const PaddedLayout& 
   const int64_t slab = std::clamp<int64_t>((2048 + OHW - 1) / OHW, 1, g.out_d);
   const int64_t per_image = (g.out_d + slab - 1) / slab, n_chunks = g.batch * per_image;
   const int64_t part_n = n_rows * 3 * cp;  // per chunk: [ci*27 + tap][cp]
-  std::vector<float> partial(static_cast<size_t>(n_chunks * part_n));
+  // Every element of every chunk's partial is written by exactly one tile, so the buffer needs no clearing.
+  float* partial = kept_buffer(static_cast<size_t>(n_chunks * part_n), 1);
 #pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
   for (int64_t c = 0; c < n_chunks; ++c) {
     const int64_t n = c / per_image, od0 = (c % per_image) * slab, od1 = std::min(g.out_d, od0 + slab);
-    float* part = partial.data() + c * part_n;
+    float* part = partial + c * part_n;
     for (int64_t grp = 0; grp < n_groups; ++grp) {
       const int64_t v0 = grp * n_vec / n_groups, nv = (grp + 1) * n_vec / n_groups - v0;
       const int64_t max_rows = kWeightRows[nv - 1], n_blocks = (n_rows + max_rows - 1) / max_rows;
@@ -271,14 +273,17 @@ void conv3d_direct_backward_weight(const Conv3dGeometry& g, const PaddedLayout& 
       }
     }
   }
-  // Chunk sums in chunk order, into chunk 0's buffer (contiguous adds), then transposed into gw [co][ci*27 + tap].
-  float* sum = partial.data();
-  for (int64_t c = 1; c < n_chunks; ++c) {
-    const float* src = partial.data() + c * part_n;
-    for (int64_t i = 0; i < part_n; ++i) sum[i] += src[i];
+  // Chunk sums in chunk order for every element (threads split the elements, not the chunks), transposed into
+  // gw [co][ci*27 + tap].
+#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
+  for (int64_t j = 0; j < cin * 27; ++j) {  // j = ci*27 + tap
+    std::vector<float> sum(partial + j * cp, partial + j * cp + cp);
+    for (int64_t c = 1; c < n_chunks; ++c) {
+      const float* src = partial + c * part_n + j * cp;
+      for (int64_t lane = 0; lane < cp; ++lane) sum[lane] += src[lane];
+    }
+    for (int64_t co = 0; co < cout; ++co) gw[co * cin * 27 + j] = sum[co];
   }
-  for (int64_t co = 0; co < cout; ++co)
-    for (int64_t j = 0; j < cin * 27; ++j) gw[co * cin * 27 + j] = sum[j * cp + co];  // j = ci*27 + tap
 }
 
 #else  // no AVX-512: conv3d.cpp keeps to its Eigen paths

@@ -1,6 +1,7 @@
 #include "nn/kernels/conv3d.h"
 
 #include "nn/kernels/conv3d_direct.h"
+#include "nn/kernels/conv3d_winograd.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -326,6 +327,9 @@ std::vector<T> weight_per_tap(const Conv3dGeometry& g, const T* w) {
 
 template <typename T>
 void implicit_forward(const Conv3dGeometry& g, const T* x, const T* w, const T* bias, T* y) {
+  if constexpr (std::is_same_v<T, float>) {
+    if (conv3d_winograd_applicable(g)) return conv3d_winograd_forward(g, x, w, bias, y);
+  }
   const PaddedLayout l = padded_layout(g);
   const T* xp = pad_input(g, l, x);
   if constexpr (std::is_same_v<T, float>) {

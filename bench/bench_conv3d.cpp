@@ -3,7 +3,8 @@
 // "sfa_s=<best wall seconds of one fwd+bwd> cpu_s=<best process CPU seconds> sfa_gflops=<at sfa_s> peak_rss_mb=..
 // checksum=.. forward_s=.. grad_input_s=.. grad_weight_s=.." (the last three: best time of each part alone);
 // scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line. FLOPs counted:
-// 3 x 2 x Cout x Cin x 27 x voxels (forward, grad input, grad weight; the bias sums are not counted).
+// 3 x 2 x Cout x Cin x 27 x voxels (forward, grad input, grad weight; the bias sums are not counted), the count of a
+// direct convolution: the Winograd forward and grad input do 2.25x fewer, so sfa_gflops can exceed the peak.
 //   bench_conv3d --res 96 --cin 32 --cout 32 [--reps 3]
 #include <sys/resource.h>
 #include <time.h>

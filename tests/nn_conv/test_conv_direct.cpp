@@ -1,7 +1,9 @@
-// The float conv3d kernels (on AVX-512 the direct register-tiled kernels of nn/kernels/conv3d_direct.cpp) against
-// the double kernels (Eigen im2col / implicit GEMM, a separate implementation) on shapes chosen to reach every
-// tail: output widths that are not multiples of 16 or 48, channel counts that split into uneven panels (21 -> 7,
-// 7, 7), pad to 32 or 48 lanes, or need several channel groups, padding 0 and 2, kernels 1 and 5, batch 2.
+// The float conv3d kernels (on AVX-512: Winograd for the 3x3x3 forward and grad input, conv3d_winograd.cpp, and
+// the direct register-tiled kernels for grad weight and other kernel sizes, conv3d_direct.cpp) against the double
+// kernels (Eigen im2col / implicit GEMM, a separate implementation) on shapes chosen to reach every tail: odd
+// output sizes (half-used 2x2 Winograd tiles), widths that are not multiples of 16 or 48, channel counts that split
+// into uneven panels (21 -> 7, 7, 7), pad to 32 or 48 lanes, or need several channel groups, padding 0 and 2,
+// kernels 1 and 5, batch 2.
 // Tolerance: |float - double| <= 1e-5 * (|double| + rms of the tensor) + 1e-6 per element: the grad-weight sums
 // of ~8000 float products cancel down to small values whose float rounding follows the terms' size, not the
 // result's (measured errors are ~1e-6 of the rms; a wrong tap or lane would be off by about the rms itself).
@@ -69,7 +71,7 @@ void check_case(const Case& c) {
 }
 
 TEST(Conv3dDirect, FloatKernelsMatchDoubleOnEveryTail) {
-  SCOPED_TRACE(k::conv3d_direct_available() ? "direct AVX-512 kernels" : "Eigen kernels (no AVX-512)");
+  SCOPED_TRACE(k::conv3d_direct_available() ? "Winograd and direct AVX-512 kernels" : "Eigen kernels (no AVX-512)");
   const Case cases[] = {
       {2, 5, 21, 4, 5, 37, 3, 1},  // width 37: a 48-voxel tile with 5 live lanes; 21 channels: panels 7,7,7
       {1, 3, 40, 3, 4, 50, 3, 1},  // width 50: 48 + 2; 40 channels: 5 panels, grad weight in one 3-vector group

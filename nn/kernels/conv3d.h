@@ -3,10 +3,9 @@
 // Cubic kernels only (k×k×k, same stride and padding on every axis), weight layout [Cout, Cin, k, k, k] as in
 // PyTorch. Stride 1 in float on AVX-512 runs Winograd (conv3d_winograd.h) for the 3x3x3 forward and the direct
 // register-tiled kernels (conv3d_direct.h) for the rest; grad input is the forward of the flipped kernel. Everything
-// else (double, stride 2, no AVX-512) runs implicit-GEMM views or
-// tiled im2col + Eigen GEMM, parallel over tiles with OpenMP. No whole-grid column buffer is ever built; work
-// splits depend only on the shapes, never on the thread count, so results are bit-identical for any
-// OMP_NUM_THREADS. Templated on the scalar: float for the product, double for finite-difference tests.
+// else (double, stride 2, no AVX-512) runs implicit-GEMM views or tiled im2col + Eigen GEMM, parallel over tiles
+// with OpenMP. No whole-grid column buffer is ever built; work splits depend only on the shapes, never on the
+// thread count, so results are bit-identical for any OMP_NUM_THREADS. Templated on the scalar: float for the product, double for finite-difference tests.
 #pragma once
 #include <cstdint>
 #include <string>

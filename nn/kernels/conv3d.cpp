@@ -238,6 +238,47 @@ void gather_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
   }
 }
 
+// Non-overlapping windows (kernel == stride, no padding: the adjoint of ConvTranspose3d(k 2, s 2)): every input
+// voxel is read by at most one output voxel and one tap, so the input gradient is one GEMM per tile of outputs,
+// G[(ci, tap)][o] = sum_co w[co][(ci, tap)] gy[co][o], scattered to gx[ci][o*s + tap] (each voxel written once).
+// The general gather path would multiply k^3 - 1 zero columns for every useful one here. Voxels past the last
+// window (input sizes not divisible by s) get zero.
+template <typename T>
+void patch_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* gx) {
+  const int64_t k = g.kernel, kv = g.kernel_volume(), rows = g.in_channels * kv, OS = g.out_spatial();
+  const int64_t IS = g.in_spatial(), HW = g.in_h * g.in_w, OHW = g.out_h * g.out_w;
+  if (g.out_d * k != g.in_d || g.out_h * k != g.in_h || g.out_w * k != g.in_w)
+    std::fill(gx, gx + g.batch * g.in_channels * IS, T(0));
+  const Eigen::Map<const ColMat<T>> wm(w, rows, g.out_channels);  // w[co][r] read as column-major rows x Cout
+  const int64_t tile = conv3d_tile_columns(rows);
+  const int64_t tiles_per_image = (OS + tile - 1) / tile, n_tiles = g.batch * tiles_per_image;
+#pragma omp parallel if (conv3d_runs_parallel(g))
+  {
+    T* col = thread_scratch<T>(static_cast<size_t>(rows * tile));
+#pragma omp for schedule(static)
+    for (int64_t it = 0; it < n_tiles; ++it) {
+      const int64_t n = it / tiles_per_image, o0 = (it % tiles_per_image) * tile, cols = std::min(tile, OS - o0);
+      // col^T [cols x rows] = gy_tile^T [cols x Cout] * w [Cout x rows]: col is row-major [rows][cols].
+      const Eigen::Map<const ColMat<T>, 0, Outer> gyt(gy + n * g.out_channels * OS + o0, cols, g.out_channels,
+                                                      Outer(OS));
+      Eigen::Map<ColMat<T>> colt(col, cols, rows);
+      colt.noalias() = gyt * wm.transpose();
+      T* gxn = gx + n * g.in_channels * IS;
+      for (int64_t r = 0; r < rows; ++r) {
+        const int64_t ci = r / kv, kd = (r % kv) / (k * k), kh = (r % (k * k)) / k, kw = r % k;
+        const T* src = col + r * cols;
+        for (int64_t t = 0; t < cols;) {  // runs along an output row: gx[.., (ow0 + j) * k + kw] = src[t + j]
+          const int64_t o = o0 + t, od = o / OHW, oh = (o % OHW) / g.out_w, ow0 = o % g.out_w;
+          const int64_t run = std::min(g.out_w - ow0, cols - t);
+          T* dst = gxn + ci * IS + (od * k + kd) * HW + (oh * k + kh) * g.in_w + ow0 * k + kw;
+          for (int64_t j = 0; j < run; ++j) dst[j * k] = src[t + j];
+          t += run;
+        }
+      }
+    }
+  }
+}
+
 template <typename T>
 void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T* gw) {
   const int64_t rows = g.in_channels * g.kernel_volume(), OS = g.out_spatial(), wn = g.weight_numel();
@@ -483,6 +524,8 @@ void conv3d_backward_input(const Conv3dGeometry& g, const T* gy, const T* w, T* 
         for (int64_t t = 0; t < kv; ++t)
           wf[(ci * g.out_channels + co) * kv + (kv - 1 - t)] = w[(co * g.in_channels + ci) * kv + t];
     implicit_forward<T>(gt, gy, wf.data(), nullptr, gx);
+  } else if (g.kernel == g.stride && g.padding == 0) {
+    patch_backward_input(g, gy, w, gx);
   } else {
     gather_backward_input(g, gy, w, gx);
   }

@@ -65,7 +65,8 @@ TEST(MaxPool3d, OverlappingWindowsMatchTorch) {
 }
 
 // Finite differences only (double), for geometries without a PyTorch case: padding > k - 1 takes the gather
-// path for the input gradient; batch 2 with stride 2; a transposed conv with padding.
+// path for the input gradient; batch 2 with stride 2; a transposed conv with padding; non-overlapping windows
+// (the patch path) with sizes not divisible by the stride.
 Tensor random_double(sfa::Shape s, uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> nd;
@@ -84,6 +85,12 @@ TEST(Conv3d, FiniteDifferencesOnOtherGeometries) {
                                         random_double({2}, 9)}, {}, {}, Tensor(), "k3 s2 p1 batch 2");
   check_finite_differences(conv_t(2, 1, 0), {random_double({2, 2, 2, 3, 2}, 10), random_double({2, 3, 3, 3, 3}, 11),
                                              random_double({3}, 12)}, {}, {}, Tensor(), "transposed k3 s2 p1");
+  // Non-overlapping windows (k == s, p 0): the patch path for the input gradient, with odd sizes leaving voxels
+  // that no window reads (their gradient must be 0), and batch 2.
+  check_finite_differences(conv(2, 0), {random_double({2, 2, 5, 4, 3}, 13), random_double({3, 2, 2, 2, 2}, 14),
+                                        random_double({3}, 15)}, {}, {}, Tensor(), "k2 s2 p0 odd sizes");
+  check_finite_differences(conv_t(2, 0, 1), {random_double({1, 2, 2, 3, 2}, 16), random_double({2, 3, 2, 2, 2}, 17),
+                                             random_double({3}, 18)}, {}, {}, Tensor(), "transposed k2 s2 op1");
 }
 
 TEST(MaxPool3d, HandComputedWindow) {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #if defined(__AVX512F__)
-#include <immintrin.h>
+#include "nn/kernels/simd.h"
 #endif
 
 namespace sfa::nn::kernels {
@@ -28,7 +28,9 @@ namespace {
 
 constexpr int kPanel = 8;    // output channels per forward register tile (broadcast weights)
 constexpr int kVectors = 3;  // 16-voxel vectors per forward register tile: 8 x 3 = 24 accumulators
-constexpr int kLanes = 16;
+using simd::kLanes;
+using simd::lanes_mask;
+using simd::transpose16;
 
 // ---- forward ----
 
@@ -78,33 +80,8 @@ const ForwardTile kForwardTiles[kPanel][kVectors] = {SFA_TILES(1), SFA_TILES(2),
                                                      SFA_TILES(5), SFA_TILES(6), SFA_TILES(7), SFA_TILES(8)};
 #undef SFA_TILES
 
-__mmask16 lanes_mask(int64_t n) { return static_cast<__mmask16>((1u << n) - 1u); }  // n in 1..16
 
 // ---- grad weight ----
-
-// r[i][j] <- r[j][i] for a 16 x 16 block of floats (unpack, then 128-bit lane shuffles).
-inline void transpose16(__m512 (&r)[kLanes]) {
-  __m512 t[kLanes];
-  for (int i = 0; i < 8; ++i) {
-    t[2 * i] = _mm512_unpacklo_ps(r[2 * i], r[2 * i + 1]);
-    t[2 * i + 1] = _mm512_unpackhi_ps(r[2 * i], r[2 * i + 1]);
-  }
-  for (int i = 0; i < 4; ++i) {
-    r[4 * i + 0] = _mm512_shuffle_ps(t[4 * i + 0], t[4 * i + 2], _MM_SHUFFLE(1, 0, 1, 0));
-    r[4 * i + 1] = _mm512_shuffle_ps(t[4 * i + 0], t[4 * i + 2], _MM_SHUFFLE(3, 2, 3, 2));
-    r[4 * i + 2] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], _MM_SHUFFLE(1, 0, 1, 0));
-    r[4 * i + 3] = _mm512_shuffle_ps(t[4 * i + 1], t[4 * i + 3], _MM_SHUFFLE(3, 2, 3, 2));
-  }
-  for (int h = 0; h < 2; ++h)
-    for (int i = 0; i < 4; ++i) {
-      t[8 * h + i] = _mm512_shuffle_f32x4(r[8 * h + i], r[8 * h + i + 4], 0x88);
-      t[8 * h + i + 4] = _mm512_shuffle_f32x4(r[8 * h + i], r[8 * h + i + 4], 0xdd);
-    }
-  for (int i = 0; i < 8; ++i) {
-    r[i] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0x88);
-    r[i + 8] = _mm512_shuffle_f32x4(t[i], t[i + 8], 0xdd);
-  }
-}
 
 // gw as a product over output voxels with the input values as broadcasts (vector loads are the scarce resource
 // here: a form with two vector loads per FMA pair ran at 40 % of peak):

@@ -7,7 +7,7 @@
 #include "nn/kernels/conv3d_direct.h"  // conv3d_runs_parallel
 
 #if defined(__AVX512F__)
-#include <immintrin.h>
+#include "nn/kernels/simd.h"
 #endif
 
 namespace sfa::nn::kernels {
@@ -18,13 +18,14 @@ bool conv3d_winograd_applicable(const Conv3dGeometry& g) { return g.stride == 1 
 
 namespace {
 
-constexpr int64_t kLanes = 16;
+using simd::kLanes;
+using simd::lanes_mask;
+using simd::transpose16;
 constexpr int64_t kPanel = 8;      // output channels per GEMM register tile (broadcast)
 constexpr int64_t kVectors = 3;    // tile vectors per GEMM register tile
 constexpr int64_t kBlockTiles = 48;
 constexpr int64_t kSlack = 64;     // floats after every buffer that whole-vector loads may read
 
-__mmask16 lanes_mask(int64_t n) { return static_cast<__mmask16>((1u << std::clamp<int64_t>(n, 0, 16)) - 1u); }
 
 // Geometry of the tiling: TH x TW tiles of 2x2 outputs per plane; the padded input Xq [N][C][Dp][Hq][Wq] covers
 // every tile's 4x4 patch (one zero row / column more than the padding when an output size is odd).

@@ -2,6 +2,7 @@
 
 #include "nn/kernels/conv3d_direct.h"
 #include "nn/kernels/conv3d_winograd.h"
+#include "nn/kernels/scratch.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -138,18 +139,12 @@ void col_gather_tile(const Conv3dGeometry& g, const T* gy, int64_t q0, int64_t c
   }
 }
 
-// Scratch that survives between calls, one per (calling thread, slot): a fresh multi-MB vector per call would
-// page-fault and memset. Slots: 0 = im2col / GEMM tile (per OpenMP thread), 1 = padded input, 2 = extended gy.
-// Sized by the largest call seen on that thread (at 96^3 x 32 channels about 120 MB each for slots 1 and 2).
+// Scratch kept per calling thread (scratch.h). Slots: 0 = im2col / GEMM tile (per OpenMP thread), 1 = padded
+// input, 2 = extended gy (at 96^3 x 32 channels about 120 MB each for slots 1 and 2).
+struct Conv3dScratch;
 template <typename T>
 T* thread_scratch(size_t n, int slot = 0) {
-  thread_local std::vector<T> buffers[3];
-  std::vector<T>& b = buffers[slot];
-  if (b.size() < n) {
-    b = std::vector<T>();  // drop the old one first: no two copies alive
-    b.resize(n);
-  }
-  return b.data();
+  return thread_buffer<Conv3dScratch, T, 3>(n, slot);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "nn/kernels/conv3d_direct.h"
 
+#include "nn/kernels/scratch.h"
+
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
@@ -52,25 +54,10 @@ void forward_tile(int64_t cin, int64_t k, const int64_t* row_off, int64_t plane,
   for (int64_t ci = 0; ci < cin; ++ci, x += plane) {
     for (int64_t r = 0; r < rows; ++r) {
       const float* row = x + row_off[r];
-      for (int64_t kw = 0; kw < k; ++kw, wpk += MR) {
-        __m512 xv[NV];
-#pragma GCC unroll 3
-        for (int v = 0; v < NV; ++v) xv[v] = _mm512_loadu_ps(row + kw + kLanes * v);
-#pragma GCC unroll 8
-        for (int m = 0; m < MR; ++m) {
-          const __m512 wv = _mm512_set1_ps(wpk[m]);
-#pragma GCC unroll 3
-          for (int v = 0; v < NV; ++v) acc[m][v] = _mm512_fmadd_ps(wv, xv[v], acc[m][v]);
-        }
-      }
+      for (int64_t kw = 0; kw < k; ++kw, wpk += MR) simd::broadcast_fma(acc, row + kw, wpk);
     }
   }
-#pragma GCC unroll 8
-  for (int m = 0; m < MR; ++m) {
-#pragma GCC unroll 3
-    for (int v = 0; v + 1 < NV; ++v) _mm512_storeu_ps(y + m * y_stride + kLanes * v, acc[m][v]);
-    _mm512_mask_storeu_ps(y + m * y_stride + kLanes * (NV - 1), last, acc[m][NV - 1]);
-  }
+  simd::store_tile(acc, y, y_stride, last);
 }
 
 using ForwardTile = void (*)(int64_t, int64_t, const int64_t*, int64_t, const float*, const float*, const float*,
@@ -147,16 +134,10 @@ const WeightTile kWeightTiles[kVectors][8] = {
     {&weight_tile<1, 2>, &weight_tile<2, 2>, &weight_tile<3, 2>, &weight_tile<4, 2>},
     {&weight_tile<1, 3>, &weight_tile<2, 3>}};
 
-// Buffers kept by the calling thread between calls (a fresh 100 MB vector per call would page-fault and be
-// zero-filled on one thread). Slot 0: the channels-last gradient, slot 1: the chunk partial sums.
-float* kept_buffer(size_t n, int slot) {
-  thread_local std::vector<float> b[2];
-  if (b[slot].size() < n) {
-    b[slot] = std::vector<float>();
-    b[slot].resize(n);
-  }
-  return b[slot].data();
-}
+// Buffers kept by the calling thread between calls (scratch.h). Slot 0: the channels-last gradient, slot 1: the
+// chunk partial sums.
+struct DirectScratch;
+float* kept_buffer(size_t n, int slot) { return thread_buffer<DirectScratch, float, 2>(n, slot); }
 
 }  // namespace
 

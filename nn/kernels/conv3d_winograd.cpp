@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nn/kernels/conv3d_direct.h"  // conv3d_runs_parallel
+#include "nn/kernels/scratch.h"
 
 #if defined(__AVX512F__)
 #include "nn/kernels/simd.h"
@@ -51,16 +52,10 @@ Tiling make_tiling(const Conv3dGeometry& g) {
   return t;
 }
 
-// Buffers kept by the calling thread between calls. Slot 0: the padded input (caller's thread); slots 1, 2: the
-// per-worker transformed input ring and GEMM output.
-float* kept(size_t n, int slot) {
-  thread_local std::vector<float> b[3];
-  if (b[slot].size() < n) {
-    b[slot] = std::vector<float>();
-    b[slot].resize(n);
-  }
-  return b[slot].data();
-}
+// Buffers kept by the calling thread between calls (scratch.h). Slot 0: the padded input (caller's thread);
+// slots 1, 2: the per-worker transformed input ring and GEMM output.
+struct WinogradScratch;
+float* kept(size_t n, int slot) { return thread_buffer<WinogradScratch, float, 3>(n, slot); }
 
 const float* pad_input(const Conv3dGeometry& g, const Tiling& t, const float* x) {
   const int64_t n_planes = g.batch * g.in_channels, p = g.padding;
@@ -161,25 +156,9 @@ void gemm_tile(int64_t cin, const float* const* vk, int64_t q_stride, const floa
     for (int j = 0; j < NV; ++j) acc[c][j] = _mm512_setzero_ps();
   for (int64_t ci = 0; ci < cin; ++ci) {
 #pragma GCC unroll 3
-    for (int kd = 0; kd < 3; ++kd, u += MR) {
-      const float* v = vk[kd] + ci * q_stride;
-      __m512 xv[NV];
-#pragma GCC unroll 3
-      for (int j = 0; j < NV; ++j) xv[j] = _mm512_loadu_ps(v + kLanes * j);
-#pragma GCC unroll 8
-      for (int c = 0; c < MR; ++c) {
-        const __m512 b = _mm512_set1_ps(u[c]);
-#pragma GCC unroll 3
-        for (int j = 0; j < NV; ++j) acc[c][j] = _mm512_fmadd_ps(b, xv[j], acc[c][j]);
-      }
-    }
+    for (int kd = 0; kd < 3; ++kd, u += MR) simd::broadcast_fma(acc, vk[kd] + ci * q_stride, u);
   }
-#pragma GCC unroll 8
-  for (int c = 0; c < MR; ++c) {
-#pragma GCC unroll 3
-    for (int j = 0; j + 1 < NV; ++j) _mm512_storeu_ps(m + c * m_stride + kLanes * j, acc[c][j]);
-    _mm512_mask_storeu_ps(m + c * m_stride + kLanes * (NV - 1), last, acc[c][NV - 1]);
-  }
+  simd::store_tile(acc, m, m_stride, last);
 }
 
 using GemmTile = void (*)(int64_t, const float* const*, int64_t, const float*, float*, int64_t, __mmask16);

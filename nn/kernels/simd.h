@@ -38,4 +38,30 @@ inline void transpose16(__m512 (&r)[kLanes]) {
   }
 }
 
+// The register-tile step of the conv kernels: acc[m][v] += w[m] * x[16v .. 16v + 15] for MR broadcast weights and
+// NV loaded vectors (NV loads and MR broadcasts feed MR x NV FMAs).
+template <int MR, int NV>
+inline void broadcast_fma(__m512 (&acc)[MR][NV], const float* x, const float* w) {
+  __m512 xv[NV];
+#pragma GCC unroll 3
+  for (int v = 0; v < NV; ++v) xv[v] = _mm512_loadu_ps(x + kLanes * v);
+#pragma GCC unroll 8
+  for (int m = 0; m < MR; ++m) {
+    const __m512 wv = _mm512_set1_ps(w[m]);
+#pragma GCC unroll 3
+    for (int v = 0; v < NV; ++v) acc[m][v] = _mm512_fmadd_ps(wv, xv[v], acc[m][v]);
+  }
+}
+
+// acc[m][*] -> y + m * stride, the last vector masked by `last`.
+template <int MR, int NV>
+inline void store_tile(const __m512 (&acc)[MR][NV], float* y, int64_t stride, __mmask16 last) {
+#pragma GCC unroll 8
+  for (int m = 0; m < MR; ++m) {
+#pragma GCC unroll 3
+    for (int v = 0; v + 1 < NV; ++v) _mm512_storeu_ps(y + m * stride + kLanes * v, acc[m][v]);
+    _mm512_mask_storeu_ps(y + m * stride + kLanes * (NV - 1), last, acc[m][NV - 1]);
+  }
+}
+
 }  // namespace sfa::nn::kernels::simd

@@ -22,7 +22,6 @@ template <typename T>
 using ColMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic>;  // column-major
 using Outer = Eigen::OuterStride<>;
 
-
 // Eigen single-threaded for the lifetime of the guard. Inside our OpenMP teams Eigen stays serial by itself, but a
 // small problem runs without a team (conv3d_runs_parallel) and Eigen would then thread its GEMM with a different
 // blocking, giving results that depend on the thread count. Restores "unset" (0: follow OpenMP) when Eigen had no

@@ -2,6 +2,7 @@
 
 #include "nn/kernels/conv3d_direct.h"
 #include "nn/kernels/conv3d_winograd.h"
+#include "nn/kernels/pad3d.h"
 #include "nn/kernels/scratch.h"
 
 #include <Eigen/Core>
@@ -312,35 +313,11 @@ void im2col_backward_weight(const Conv3dGeometry& g, const T* x, const T* gy, T*
 // buffer at all. Positions with oh >= OH or ow >= OW are junk (computed, then dropped): (Hp*Wp)/(OH*OW) extra
 // work, 4% at 96^3 and 9% at 48^3, against the im2col copy they save.
 
-// Xp for all images: [N][C][plane], zero outside the copied interior. Every element is written once (no memset
-// followed by a copy); the buffer is slot 1 of the calling thread's scratch.
+// Xp for all images: [N][C][plane] (pad3d.h), in slot 1 of the calling thread's scratch.
 template <typename T>
 const T* pad_input(const Conv3dGeometry& g, const PaddedLayout& l, const T* x) {
-  const int64_t used = g.batch * g.in_channels * l.plane;
-  T* xp = thread_scratch<T>(static_cast<size_t>(used + kPaddedTail), 1);
-  std::fill(xp + used, xp + used + kPaddedTail, T(0));
-  const int64_t p = g.padding;
-#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
-  for (int64_t nc = 0; nc < g.batch * g.in_channels; ++nc) {
-    T* plane = xp + nc * l.plane;
-    for (int64_t d = 0; d < l.dp; ++d) {
-      T* slice = plane + d * l.hwp;
-      if (d < p || d >= p + g.in_d) {
-        std::fill(slice, slice + l.hwp, T(0));
-        continue;
-      }
-      std::fill(slice, slice + p * l.wp, T(0));
-      for (int64_t h = 0; h < g.in_h; ++h) {
-        T* row = slice + (h + p) * l.wp;
-        const T* src = x + ((nc * g.in_d + d - p) * g.in_h + h) * g.in_w;
-        std::fill(row, row + p, T(0));
-        std::copy(src, src + g.in_w, row + p);
-        std::fill(row + p + g.in_w, row + l.wp, T(0));
-      }
-      std::fill(slice + (p + g.in_h) * l.wp, slice + l.hwp, T(0));
-    }
-    std::fill(plane + l.dp * l.hwp, plane + l.plane, T(0));
-  }
+  T* xp = thread_scratch<T>(static_cast<size_t>(g.batch * g.in_channels * l.plane + kPaddedTail), 1);
+  pad_volumes(g, l.dp, l.hp, l.wp, l.plane, kPaddedTail, x, xp);
   return xp;
 }
 

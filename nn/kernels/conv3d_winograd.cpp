@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "nn/kernels/conv3d_direct.h"  // conv3d_runs_parallel
+#include "nn/kernels/pad3d.h"
 #include "nn/kernels/scratch.h"
 
 #if defined(__AVX512F__)
@@ -21,7 +22,6 @@ namespace {
 
 using simd::kLanes;
 using simd::lanes_mask;
-using simd::transpose16;
 constexpr int64_t kPanel = 8;      // output channels per GEMM register tile (broadcast)
 constexpr int64_t kVectors = 3;    // tile vectors per GEMM register tile
 constexpr int64_t kBlockTiles = 48;
@@ -58,30 +58,8 @@ struct WinogradScratch;
 float* kept(size_t n, int slot) { return thread_buffer<WinogradScratch, float, 3>(n, slot); }
 
 const float* pad_input(const Conv3dGeometry& g, const Tiling& t, const float* x) {
-  const int64_t n_planes = g.batch * g.in_channels, p = g.padding;
-  float* xq = kept(static_cast<size_t>(n_planes * t.plane + kSlack), 0);
-  std::fill(xq + n_planes * t.plane, xq + n_planes * t.plane + kSlack, 0.f);
-  const int64_t hwq = t.hq * t.wq;
-#pragma omp parallel for schedule(static) if (conv3d_runs_parallel(g))
-  for (int64_t nc = 0; nc < n_planes; ++nc) {
-    float* dst = xq + nc * t.plane;
-    for (int64_t d = 0; d < t.dp; ++d) {
-      float* slice = dst + d * hwq;
-      if (d < p || d >= p + g.in_d) {
-        std::fill(slice, slice + hwq, 0.f);
-        continue;
-      }
-      std::fill(slice, slice + p * t.wq, 0.f);
-      for (int64_t h = 0; h < g.in_h; ++h) {
-        float* row = slice + (h + p) * t.wq;
-        const float* src = x + ((nc * g.in_d + d - p) * g.in_h + h) * g.in_w;
-        std::fill(row, row + p, 0.f);
-        std::copy(src, src + g.in_w, row + p);
-        std::fill(row + p + g.in_w, row + t.wq, 0.f);
-      }
-      std::fill(slice + (p + g.in_h) * t.wq, slice + hwq, 0.f);
-    }
-  }
+  float* xq = kept(static_cast<size_t>(g.batch * g.in_channels * t.plane + kSlack), 0);
+  pad_volumes(g, t.dp, t.hq, t.wq, t.plane, kSlack, x, xq);
   return xq;
 }
 

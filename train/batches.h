@@ -14,12 +14,22 @@
 #include "datagen/dataset/reader.h"
 #include "models/model_config.h"
 #include "models/point_input.h"
-#include "train/joint_geometry.h"
+#include "models/joint_geometry.h"
 #include "train/losses.h"
 #include "train/sample_order.h"
 #include "train/train_config.h"
 
 namespace sfa::train {
+
+// The joint geometry lives in models/ (inference reads joints back with it too).
+using models::Vec3;
+using models::JointEstimate;
+using models::estimate_joint;
+using models::canonical_axis;
+using models::distance_to_line;
+using models::line_distance;
+using models::axis_angle_deg;
+using models::pivot_from_distances;
 
 // HDF5 is built without thread safety: every HDF5 call of the trainer (dataset reads in the loader thread,
 // checkpoint writes in the main thread) holds this lock.

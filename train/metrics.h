@@ -6,7 +6,7 @@
 //  * aggregation: voxel IoU per part label 1..6 present in the ground truth (argmax of the logits vs H_t^gt);
 //  * joint: over the moved part's voxels, the type from the mean type probability, the axis from the mean
 //    predicted unit axis (angle in degrees, min over ±), the pivot read back from the predicted distances
-//    (train/joint_geometry.h) and its error = distance between the predicted and true axis lines (revolute).
+//    (models/joint_geometry.h) and its error = distance between the predicted and true axis lines (revolute).
 // MetricTable averages named values over samples (each metric over the samples that define it).
 #pragma once
 #include <cstdint>
@@ -15,9 +15,19 @@
 #include <vector>
 
 #include "models/model_config.h"
-#include "train/joint_geometry.h"
+#include "models/joint_geometry.h"
 
 namespace sfa::train {
+
+// The joint geometry lives in models/ (inference reads joints back with it too).
+using models::Vec3;
+using models::JointEstimate;
+using models::estimate_joint;
+using models::canonical_axis;
+using models::distance_to_line;
+using models::line_distance;
+using models::axis_angle_deg;
+using models::pivot_from_distances;
 
 double topk_hold_precision(const float* scores, const float* hold_labels, int64_t n, int64_t k);
 
@@ -30,14 +40,6 @@ PushOutcome best_push(const float* flow, const float* flow_gt, int64_t n, double
 
 // IoU per label 1..6 that the ground truth holds (absent labels are not in the map).
 std::map<int, double> part_ious(const int64_t* predicted, const int64_t* truth, int64_t voxels);
-
-struct JointEstimate {
-  bool valid = false;
-  double prismatic_probability = 0;
-  Vec3 axis{0, 0, 1}, pivot{0, 0, 0};
-};
-// output: one sample's joint-net output [5, v^3] (channel-major), mask [v^3] (nonzero = the part's voxels).
-JointEstimate estimate_joint(const float* output, const float* mask, const models::VoxelGrid& grid);
 
 class MetricTable {
  public:

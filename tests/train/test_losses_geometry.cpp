@@ -7,11 +7,12 @@
 #include "models/voxel_volume.h"
 #include "tensor/ops.h"
 #include "train/augment.h"
-#include "train/joint_geometry.h"
+#include "models/joint_geometry.h"
 #include "train/losses.h"
 
 using namespace sfa;
 using namespace sfa::train;
+using namespace sfa::models;
 
 TEST(TrainLosses, HoldBceWithPositiveWeight) {
   // x = 0, y = 1, pw = 2: 2 ln 2; x = 2, y = 0: 2 + log1p(e^-2). Mean of the two.

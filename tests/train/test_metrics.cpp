@@ -3,11 +3,12 @@
 
 #include <cmath>
 
-#include "train/joint_geometry.h"
+#include "models/joint_geometry.h"
 #include "train/metrics.h"
 
 using namespace sfa;
 using namespace sfa::train;
+using namespace sfa::models;
 
 TEST(TrainMetrics, TopKHoldPrecision) {
   const float scores[] = {0.9f, 0.1f, 0.8f, 0.7f};

@@ -1,5 +1,5 @@
 // Geometry of the joint net's targets and of reading joint parameters back from its per-voxel output
-// (train/README.md "Joint targets"):
+// (train/README.md "Joint targets"; inference reads the joint back with the same code):
 //  * axis target: the unit axis with a canonical sign (dot(axis, g) >= 0, g = (1, 2, 8)/|.|, so vertical axes
 //    point up), because an axis's sign is meaningless (SPEC §2) and a per-voxel regression needs one answer;
 //  * pivot distance target (revolute only): the perpendicular distance from the voxel centre c to the axis line
@@ -15,7 +15,9 @@
 #include <optional>
 #include <vector>
 
-namespace sfa::train {
+#include "models/model_config.h"
+
+namespace sfa::models {
 
 using Vec3 = std::array<double, 3>;
 
@@ -30,4 +32,16 @@ double axis_angle_deg(const Vec3& a, const Vec3& b);
 std::optional<Vec3> pivot_from_distances(const std::vector<Vec3>& centres, const std::vector<double>& distances,
                                          const Vec3& axis);
 
-}  // namespace sfa::train
+// The joint read back from the joint net's per-voxel output over one part's voxels (train/README.md "Joint
+// targets"): type from the mean sigmoid of the type logit, axis = normalised mean of the per-voxel unit axes,
+// pivot from the predicted distances (pivot_from_distances). The training metrics and inference use this one.
+struct JointEstimate {
+  bool valid = false;
+  double prismatic_probability = 0;
+  Vec3 axis{0, 0, 1}, pivot{0, 0, 0};
+  int64_t voxels = 0;  // voxels of the part the estimate averaged over
+};
+// output: one sample's joint-net output [5, v^3] (channel-major), mask [v^3] (nonzero = the part's voxels).
+JointEstimate estimate_joint(const float* output, const float* mask, const VoxelGrid& grid);
+
+}  // namespace sfa::models

@@ -1,10 +1,10 @@
-#include "train/joint_geometry.h"
+#include "models/joint_geometry.h"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-namespace sfa::train {
+namespace sfa::models {
 
 namespace {
 
@@ -81,4 +81,34 @@ std::optional<Vec3> pivot_from_distances(const std::vector<Vec3>& centres, const
   return Vec3{u[0] * pu + w[0] * pw, u[1] * pu + w[1] * pw, u[2] * pu + w[2] * pw};
 }
 
-}  // namespace sfa::train
+JointEstimate estimate_joint(const float* output, const float* mask, const VoxelGrid& grid) {
+  JointEstimate e;
+  const int64_t v = grid.resolution, vol = v * v * v;
+  const float size = grid.voxel_size();
+  double prob = 0;
+  Vec3 axis{0, 0, 0};
+  std::vector<Vec3> centres;
+  std::vector<double> distances;
+  for (int64_t x = 0; x < vol; ++x) {
+    if (mask[x] == 0) continue;
+    prob += 1.0 / (1.0 + std::exp(-static_cast<double>(output[x])));
+    Vec3 a{output[vol + x], output[2 * vol + x], output[3 * vol + x]};
+    const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    if (n > 1e-12)
+      for (int k = 0; k < 3; ++k) axis[k] += a[k] / n;
+    const int64_t i = x / (v * v), j = (x / v) % v, k = x % v;
+    centres.push_back({grid.min[0] + (i + 0.5) * size, grid.min[1] + (j + 0.5) * size, grid.min[2] + (k + 0.5) * size});
+    distances.push_back(output[4 * vol + x]);
+  }
+  e.voxels = static_cast<int64_t>(centres.size());
+  if (centres.empty()) return e;
+  const double an = std::sqrt(axis[0] * axis[0] + axis[1] * axis[1] + axis[2] * axis[2]);
+  if (!(an > 1e-12)) return e;
+  e.valid = true;
+  e.prismatic_probability = prob / static_cast<double>(centres.size());
+  e.axis = {axis[0] / an, axis[1] / an, axis[2] / an};
+  if (auto p = pivot_from_distances(centres, distances, e.axis)) e.pivot = *p;
+  return e;
+}
+
+}  // namespace sfa::models

@@ -1,0 +1,58 @@
+// One closed interaction–perception episode on a simulated object (paper §III, SPEC §4–5): the driver that owns
+// the Bullet simulation and the camera rig, asks the policy for an action, executes it physically (hold =
+// point-to-point constraint, push = force for a fixed time), renders the new observation and hands it to the
+// simulator-free infer::Pipeline. It also records the ground truth that `sfa infer` and `sfa eval` score the
+// result against. The Pipeline alone is what a robot program drives with its own observations.
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "infer/articulated_model.h"
+
+namespace sfa::infer {
+
+// What one interaction step did and what perception made of it.
+struct StepRecord {
+  int t = 0;                                        // 1..T
+  Eigen::Vector3f hold_point = Eigen::Vector3f::Zero();
+  Eigen::Vector3f push_point = Eigen::Vector3f::Zero();
+  Eigen::Vector3f push_direction = Eigen::Vector3f::UnitX();   // unit
+  // Ground truth of the simulator: which movable joints moved (|dq| above SPEC §3's thresholds) and by how much.
+  std::vector<int> moved_joints;
+  std::vector<double> moved_amounts;                // dq of each moved joint (rad or normalised units)
+  bool optimal = false;                             // SPEC §6: moved a not-yet-discovered joint (or any, once all are)
+  // Perception: did it see motion, which part label the step's joint estimate went to (-1: none).
+  bool perceived_motion = false;
+  int part_label = -1;
+  int joint_type = -1;                              // kRevolute / kPrismatic of the step estimate, -1 none
+  Eigen::Vector3d joint_axis = Eigen::Vector3d::Zero(), joint_pivot = Eigen::Vector3d::Zero();
+  double joint_amount = 0;                          // estimated motion of the part in this step (rad / units)
+  double part_iou_after = 0;                        // mean GT-part IoU of the history after this step
+  double seconds_policy = 0, seconds_sim = 0, seconds_observe = 0, seconds_perception = 0;
+};
+
+// Ground truth of the object at the end of the episode, in the normalised frame.
+struct GroundTruthPart {
+  int part_id = 1;                 // 1 = base (root link and everything fixed to it), 2.. one per movable joint
+  int joint = -1;                  // index into ArticulatedObject::joints (-1 for the base)
+  int joint_type = -1;             // kRevolute / kPrismatic
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ(), pivot = Eigen::Vector3d::Zero();   // world, final state
+  double motion = 0;               // q_final - q_initial of the joint (rad / units)
+  TriangleMesh mesh;               // the part's visual surface at the final state (open, as modelled)
+};
+
+struct EpisodeResult {
+  std::string object_id, category, policy;
+  uint64_t seed = 0;
+  ArticulatedModel model;                 // the product
+  std::vector<StepRecord> steps;          // T entries
+  std::vector<int32_t> predicted_labels;  // [v^3] argmax of the final history H_T (0 free, 1 base, 2.. parts)
+  std::vector<int32_t> truth_labels;      // [v^3] GT part id of every voxel seen during the episode (0 free)
+  int resolution = 0;                     // v
+  std::vector<GroundTruthPart> truth_parts;  // [0] is the base
+  double seconds_total = 0;
+};
+
+}  // namespace sfa::infer

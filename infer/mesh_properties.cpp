@@ -2,10 +2,11 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <cstdint>
 #include <limits>
-#include <map>
 #include <stdexcept>
-#include <utility>
+#include <vector>
 
 namespace sfa::infer {
 namespace {
@@ -46,14 +47,17 @@ double enclosed_volume(const TriangleMesh& mesh) {
 
 bool is_closed(const TriangleMesh& mesh) {
   if (mesh.triangles.empty()) return false;
-  std::map<std::pair<int, int>, int> directed;  // (from, to) -> uses
+  // Directed edges as sorted 64-bit keys (from << 32 | to): closed when no key repeats and every reverse exists.
+  std::vector<uint64_t> directed;
+  directed.reserve(3 * mesh.triangles.size());
+  auto key = [](int from, int to) { return static_cast<uint64_t>(static_cast<uint32_t>(from)) << 32 | static_cast<uint32_t>(to); };
   for (const auto& t : mesh.triangles)
-    for (int c = 0; c < 3; ++c) ++directed[{t[c], t[(c + 1) % 3]}];
-  for (const auto& [edge, uses] : directed) {
-    if (uses != 1) return false;
-    const auto back = directed.find({edge.second, edge.first});
-    if (back == directed.end() || back->second != 1) return false;
-  }
+    for (int c = 0; c < 3; ++c) directed.push_back(key(t[c], t[(c + 1) % 3]));
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+  for (const uint64_t e : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), key(static_cast<int>(e & 0xffffffffu), static_cast<int>(e >> 32))))
+      return false;
   return true;
 }
 

@@ -67,6 +67,8 @@ TriangleMesh extract_part_mesh(const float* part_probability, const models::Voxe
     throw std::invalid_argument("part mesh: upsample must be >= 1, got " + std::to_string(config.upsample));
   if (!(config.iso_level > 0.0f && config.iso_level < 1.0f))
     throw std::invalid_argument("part mesh: iso_level must lie in (0, 1), got " + std::to_string(config.iso_level));
+  if (grid.resolution < 1 || !(grid.extent > 0) || !std::isfinite(grid.min[0] + grid.min[1] + grid.min[2]))
+    throw std::invalid_argument("part mesh: invalid voxel grid (resolution " + std::to_string(grid.resolution) + ")");
   const int64_t v = grid.resolution;
   const int64_t n = v * v * v;
   const float iso = config.iso_level;

@@ -93,6 +93,27 @@ TEST(PartMesh, StrayVoxelsBelowTheIslandThresholdAreDropped) {
   }()), 1e-4);
 }
 
+// An oracle history is binary: a box carcass one voxel thick (0/1 probabilities) gives a closed shell whose volume
+// is the voxels' (to the rounding of edges and corners) and whose mass properties come from the mesh itself.
+TEST(PartMesh, BinaryOneVoxelShellIsClosed) {
+  const models::VoxelGrid g = grid48();
+  const int64_t v = g.resolution;
+  std::vector<float> h(v * v * v, 0.0f);
+  int64_t voxels = 0;
+  for (int64_t i = 10; i <= 30; ++i)
+    for (int64_t j = 14; j <= 34; ++j)
+      for (int64_t k = 8; k <= 40; ++k)
+        if (i == 10 || i == 30 || j == 14 || j == 34 || k == 8 || k == 40) {
+          h[(i * v + j) * v + k] = 1.0f;
+          ++voxels;
+        }
+  const TriangleMesh mesh = extract_part_mesh(h.data(), g);
+  EXPECT_TRUE(is_closed(mesh));
+  const double voxel_volume = std::pow(g.voxel_size(), 3);
+  EXPECT_NEAR(enclosed_volume(mesh) / (voxels * voxel_volume), 1.0, 0.15);
+  EXPECT_TRUE(mass_properties(mesh, 1.0, 0.02).from_mesh);
+}
+
 // A part filling the voxel layer at the grid's x = min border still closes (one voxel of outside padding).
 TEST(PartMesh, SurfaceTouchingTheGridBorderCloses) {
   models::VoxelGrid g;

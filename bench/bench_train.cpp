@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_clock.h"
 #include "models/model_io.h"
 #include "models/point_input.h"
 #include "nn/optim.h"
@@ -23,20 +24,10 @@
 
 using namespace sfa;
 using Clock = std::chrono::steady_clock;
+using bench::peak_rss_mb;
+using bench::process_cpu_seconds;
 
 namespace {
-
-double process_cpu_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-  return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-
-double peak_rss_mb() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss / 1024.0;
-}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());

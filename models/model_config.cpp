@@ -30,6 +30,8 @@ const char* norm_name(Norm norm) {
   return "?";
 }
 
+const char* backend_name(Backend backend) { return backend == Backend::Sparse ? "sparse" : "dense"; }
+
 namespace {
 
 constexpr NetKind kAllKinds[] = {NetKind::Hold, NetKind::Push, NetKind::Aggregation, NetKind::Joint};
@@ -169,6 +171,12 @@ UNetBackboneConfig parse_unet(Section s) {
   else if (norm == "none") c.norm = Norm::None;
   else s.fail("norm", s.at("norm"), "expected one of batch, group, none, got '" + norm + "'");
   s.get("groups", c.groups);
+  std::string backend = backend_name(c.backend);
+  s.get("backend", backend);
+  if (backend == "dense") c.backend = Backend::Dense;
+  else if (backend == "sparse") c.backend = Backend::Sparse;
+  else s.fail("backend", s.at("backend"), "expected one of dense, sparse, got '" + backend + "'");
+  s.get("site_margin", c.site_margin);
   s.finish();
   return c;
 }
@@ -236,6 +244,9 @@ void ModelConfig::validate(const std::string& source) const {
         bad("unet.groups", std::to_string(u.groups) + " groups must divide widths[" + std::to_string(i) +
                                "] = " + std::to_string(u.widths[i]));
     }
+    if (u.backend == Backend::Sparse && u.norm == Norm::Group)
+      bad("unet.norm", "group is not available with backend sparse (use batch or none)");
+    if (u.site_margin < 0 || u.site_margin > 16) bad("unet.site_margin", "must be in [0, 16]");
     const int64_t factor = int64_t{1} << (u.widths.size() - 1);
     if (u.widths.size() > 20 || grid.resolution % factor != 0)
       bad("unet.widths", std::to_string(u.widths.size()) + " levels halve the grid " +
@@ -272,6 +283,8 @@ std::string ModelConfig::to_yaml() const {
     emit_list(out, unet.widths);
     out << YAML::Key << "norm" << YAML::Value << norm_name(unet.norm);
     out << YAML::Key << "groups" << YAML::Value << unet.groups;
+    out << YAML::Key << "backend" << YAML::Value << backend_name(unet.backend);
+    out << YAML::Key << "site_margin" << YAML::Value << unet.site_margin;
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

@@ -55,14 +55,24 @@ struct PointBackboneConfig {
 enum class Norm { Batch, Group, None };
 const char* norm_name(Norm norm);  // "batch", "group", "none"
 
+// How a U-Net runs: dense 3D convolutions over the whole grid, or sparse ones on the active sites only
+// (models/sparse_unet3d.h; the volume nets convert their dense inputs and outputs).
+enum class Backend { Dense, Sparse };
+const char* backend_name(Backend backend);  // "dense", "sparse"
+
 // 3D U-Net backbone of aggregation/joint: one level per width (widths[0] at full resolution, each further level
 // halves the grid), normalisation after every 3x3x3 convolution.
 struct UNetBackboneConfig {
   std::vector<int64_t> widths{16, 32, 64};
   Norm norm = Norm::Batch;
   int64_t groups = 8;  // GroupNorm groups (norm = group only); must divide every width
+  Backend backend = Backend::Dense;
+  // Sparse backend: the active sites are the input's occupied voxels grown by this many voxels (Chebyshev), so
+  // outputs can land next to the observed surfaces (the aggregation net's moved parts).
+  int64_t site_margin = 0;
   bool operator==(const UNetBackboneConfig& o) const {
-    return widths == o.widths && norm == o.norm && groups == o.groups;
+    return widths == o.widths && norm == o.norm && groups == o.groups && backend == o.backend &&
+           site_margin == o.site_margin;
   }
 };
 

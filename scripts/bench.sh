@@ -6,6 +6,8 @@
 #   scripts/bench.sh observe   4 views 256x256 render + fusion + normals + FPS + voxels of a 3-part object (obs/s)
 #   scripts/bench.sh datagen   sfa datagen runs with the cpu-small and paper presets: steps/s and MB per episode
 #   scripts/bench.sh train     training step (fwd+bwd+AdamW) samples/s per net, cpu-small vs PyTorch, and paper
+#   scripts/bench.sh sparse    sparse 3x3x3 conv vs sfa dense vs PyTorch dense on real V_t (48^3, 96^3), and the
+#                              paper-preset training step of each volume net, backend sparse vs dense
 #   scripts/bench.sh all       every benchmark below
 # Builds build/bench/* first (Release, -O3 -march=native). Threads: SFA_THREADS (default 2).
 set -euo pipefail
@@ -106,11 +108,46 @@ run_train() {
   done
 }
 
+# Sparse convolution (bench/bench_sparse.cpp) on the occupied voxels of V_1 of a datagen file: 48^3 from the
+# cpu-small datagen preset, 96^3 from the paper preset (files made once under $SFA_SPARSE_DATA, default /tmp), one
+# 3x3x3 conv 32->32 forward + backward through autograd: sparse vs sfa dense (same process) vs PyTorch dense
+# (bench/torch_conv3d.py, same layer and threads). sparse_s excludes the kernel-map build (a map serves every conv
+# of its level); map_s is printed beside it. Then one paper-preset training step of each volume net, batch 1,
+# dense vs sparse backend in the same process.
+run_sparse() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build} dir=${SFA_SPARSE_DATA:-/tmp} res file sfa torch net
+  cmake --build "$bdir" -j 2 --target sfa bench_sparse >/dev/null
+  for res in 48 96; do
+    file="$dir/sfa_sparse_bench_$res.h5"
+    if [[ ! -f "$file" ]]; then
+      local preset=cpu-small; [[ $res == 96 ]] && preset=paper
+      "$bdir"/sfa datagen --config "configs/datagen/$preset.yaml" --objects procedural:train --count 4 \
+        --seed 1 --out "$file" >/dev/null
+    fi
+    sfa=$("$bdir"/bench/bench_sparse --conv --data "$file" --res "$res" --cin 32 --cout 32 --reps 5 \
+          --threads "$THREADS" | grep '^sites=')
+    torch=$(/usr/bin/python3 bench/torch_conv3d.py --res "$res" --cin 32 --cout 32 --reps 5 --threads "$THREADS" |
+            grep '^torch_s=')
+    awk -v r="$res" -v a="$sfa" -v b="$torch" 'BEGIN {
+      split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sites occ sparse map dense cpu_sparse cpu_dense at 2..14
+      printf "BENCH sparse-conv res=%s c=32->32 sites=%s occupancy=%s sparse_s=%s map_s=%s dense_s=%s torch_s=%s speedup_vs_dense=%.1f speedup_vs_torch=%.1f\n", r, x[2], x[4], x[6], x[8], x[10], y[2], x[10] / x[6], y[2] / x[6];
+      printf "# sparse-conv res=%s with one map build per conv: speedup_vs_dense=%.1f speedup_vs_torch=%.1f; cpu: sparse=%s dense=%s torch=%s\n", r, x[10] / (x[6] + x[8]), y[2] / (x[6] + x[8]), x[12], x[14], y[4] }'
+  done
+  for net in joint aggregation; do
+    sfa=$("$bdir"/bench/bench_sparse --train "$net" --data "$dir/sfa_sparse_bench_96.h5" \
+          --preset configs/models/paper.yaml --reps 2 --threads "$THREADS" | grep '^dense_s=')
+    awk -v n="$net" -v a="$sfa" 'BEGIN { split(a, x, /[ =]/);  # dense sparse cpu_dense cpu_sparse occupied
+      printf "BENCH sparse-train-%s res=96 batch=1 dense_s=%s sparse_s=%s speedup_vs_dense=%.1f occupied=%s\n", n, x[2], x[4], x[2] / x[4], x[10];
+      printf "# sparse-train-%s cpu: dense=%s sparse=%s\n", n, x[6], x[8] }'
+  done
+}
+
 case "${1:-}" in
   gemm) run_gemm ;;
   pt) run_pt ;;
   conv3d) run_conv3d ;;
   train) run_train ;;
+  sparse) run_sparse ;;
   observe) run_observe ;;
   datagen) run_datagen ;;
   all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen; run_train ;;

@@ -1,0 +1,78 @@
+#include "models/sparse_unet3d.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "nn/point_transformer.h"  // nn::ModuleGroup
+
+namespace sfa::models {
+
+SparseConvNormBlock3d::SparseConvNormBlock3d(int64_t cin, int64_t cout, Norm norm_, nn::Rng& rng) : norm(norm_) {
+  if (norm == Norm::Group)
+    throw std::invalid_argument("SparseUNet3d: norm 'group' is not available with backend sparse (batch or none)");
+  const bool bias = norm == Norm::None;
+  conv1 = register_module("conv1", std::make_shared<nn::SparseConv3d>(cin, cout, 3, bias, rng));
+  if (norm == Norm::Batch) bn1 = register_module("norm1", std::make_shared<nn::BatchNorm1d>(cout));
+  conv2 = register_module("conv2", std::make_shared<nn::SparseConv3d>(cout, cout, 3, bias, rng));
+  if (norm == Norm::Batch) bn2 = register_module("norm2", std::make_shared<nn::BatchNorm1d>(cout));
+}
+
+nn::SparseTensor SparseConvNormBlock3d::forward(const nn::SparseTensor& x) const {
+  const auto norm_relu = [&](const nn::SparseTensor& h, const std::shared_ptr<nn::BatchNorm1d>& bn) {
+    return norm == Norm::Batch ? nn::sparse_batch_norm_relu(h, *bn) : nn::sparse_relu(h);
+  };
+  return norm_relu(conv2->forward(norm_relu(conv1->forward(x), bn1)), bn2);
+}
+
+SparseUNet3d::SparseUNet3d(const UNet3dConfig& c, nn::Rng& rng) : config(c) {
+  const auto& b = c.backbone;
+  if (c.in_channels < 1 || c.out_channels < 1 || b.widths.empty())
+    throw std::invalid_argument("SparseUNet3d: in/out channels must be positive and widths non-empty");
+  const size_t L = b.widths.size();
+  auto enc_group = register_module("enc", std::make_shared<nn::ModuleGroup>());
+  auto up_group = register_module("up", std::make_shared<nn::ModuleGroup>());
+  auto dec_group = register_module("dec", std::make_shared<nn::ModuleGroup>());
+  int64_t in = c.in_channels;
+  for (size_t l = 0; l < L; ++l) {
+    enc.push_back(enc_group->add(std::to_string(l), std::make_shared<SparseConvNormBlock3d>(in, b.widths[l], b.norm, rng)));
+    in = b.widths[l];
+  }
+  for (size_t l = 0; l + 1 < L; ++l) {
+    up.push_back(up_group->add(std::to_string(l),
+                               std::make_shared<nn::SparseConvTranspose3d>(b.widths[l + 1], b.widths[l], true, rng)));
+    dec.push_back(dec_group->add(std::to_string(l),
+                                 std::make_shared<SparseConvNormBlock3d>(2 * b.widths[l], b.widths[l], b.norm, rng)));
+  }
+  head = register_module("head", std::make_shared<nn::SparseConv3d>(b.widths[0], c.out_channels, 1, true, rng));
+}
+
+std::string SparseUNet3d::name() const {
+  std::string w;
+  for (int64_t x : config.backbone.widths) w += (w.empty() ? "" : ", ") + std::to_string(x);
+  return "SparseUNet3d(" + std::to_string(config.in_channels) + " -> " + std::to_string(config.out_channels) +
+         ", widths [" + w + "], " + norm_name(config.backbone.norm) + ")";
+}
+
+nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x) const {
+  if (!x.level || !x.features.defined() || x.features.dim() != 2 || x.channels() != config.in_channels)
+    throw std::invalid_argument(name() + ": expected sparse input with " + std::to_string(config.in_channels) +
+                                " channels, got " + (x.features.defined() ? x.features.str() : std::string("none")));
+  const size_t L = enc.size();
+  const int64_t factor = int64_t{1} << (L - 1);
+  const auto& g = x.level->grid();
+  if (g.d % factor || g.h % factor || g.w % factor)
+    throw std::invalid_argument(name() + ": grid must be a multiple of " + std::to_string(factor) +
+                                " on every axis (" + std::to_string(L - 1) + " 2x pooling levels)");
+  std::vector<nn::SparseTensor> skips;
+  nn::SparseTensor h = x;
+  for (size_t l = 0; l < L; ++l) {
+    if (l > 0) h = nn::sparse_max_pool3d(h);
+    h = enc[l]->forward(h);
+    skips.push_back(h);
+  }
+  for (size_t l = L - 1; l-- > 0;)
+    h = dec[l]->forward(nn::concat_channels(skips[l], up[l]->forward(h, skips[l].level)));
+  return head->forward(h);
+}
+
+}  // namespace sfa::models

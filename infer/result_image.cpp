@@ -25,10 +25,10 @@ const Colour kHold(1.0f, 0.85f, 0.0f), kPush(1.0f, 0.45f, 0.0f);
 const Colour kRevoluteAxis(0.85f, 0.1f, 0.65f), kPrismaticAxis(0.1f, 0.35f, 0.95f);
 
 // In front of the object's +X face (where procedural objects open), from the right and above, looking at the
-// origin; the object's [-1, 1]^3 fills most of the picture, parts moved up to ~0.5 beyond it stay in view.
+// origin; the object's [-1, 1]^3 cube fills most of the picture and stays whole.
 datagen::Camera result_camera(int size) {
-  return datagen::look_at(Eigen::Vector3d(3.1, 2.1, 2.2), Eigen::Vector3d(0, 0, -0.05),
-                          datagen::CameraIntrinsics::from_fov(size, size, 44.0));
+  return datagen::look_at(Eigen::Vector3d(3.3, 2.2, 2.2), Eigen::Vector3d(0, 0, -0.15),
+                          datagen::CameraIntrinsics::from_fov(size, size, 50.0));
 }
 
 void put(RgbImage& img, int u, int v, const Colour& c) {
@@ -106,7 +106,21 @@ Projected project(const datagen::Camera& camera, const Eigen::Vector3f& p) {
   return {uvz.head<2>().cast<float>(), static_cast<float>(uvz.z())};
 }
 
-std::string part_name(int label) { return label == 1 ? "base" : label == 0 ? "free" : "part " + std::to_string(label); }
+// The URDF's link names, so the legend of a step panel matches the model panel and the files.
+std::string part_name(int label) { return label == 1 ? "base" : label == 0 ? "free" : "part_" + std::to_string(label); }
+
+// The edges of the object's normalised cube [-1, 1]^3 in light grey, under everything else, for scale and
+// orientation.
+void draw_unit_cube(RgbImage& tile, const datagen::Camera& camera) {
+  const Colour grey(0.86f, 0.86f, 0.86f);
+  for (int a = 0; a < 8; ++a)
+    for (int axis = 0; axis < 3; ++axis) {
+      if (a & (1 << axis)) continue;
+      const int b = a | (1 << axis);
+      auto corner = [](int c) { return Eigen::Vector3f(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1); };
+      line(tile, project(camera, corner(a)).pixel, project(camera, corner(b)).pixel, 1.5f, grey);
+    }
+}
 
 // The observed cloud, splatted with a z-buffer and shaded by the normal against the view direction.
 void draw_cloud(RgbImage& tile, const datagen::Camera& camera, const ResultPanelStep& step) {
@@ -288,6 +302,7 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
     const int p = static_cast<int>(t);
     draw_panel_frame(img, layout, p, step.title.empty() ? "step " + std::to_string(t + 1) : step.title);
     RgbImage tile(layout.panel_size, layout.panel_size, kWhite);
+    draw_unit_cube(tile, camera);
     draw_cloud(tile, camera, step);
     draw_hold_and_push(tile, camera, step);
     const Eigen::Vector2i o = layout.panel_origin(p);
@@ -304,6 +319,7 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
   draw_panel_frame(img, layout, p, "model: " + std::to_string(model.parts.size()) + " parts" +
                                        (model.object_id.empty() ? "" : " (" + model.object_id + ")"));
   RgbImage tile(layout.panel_size, layout.panel_size, kWhite);
+  draw_unit_cube(tile, camera);
   draw_model(tile, camera, model);
   const Eigen::Vector2i o = layout.panel_origin(p);
   img.paste(tile, o.x(), o.y() + layout.title_height);

@@ -32,7 +32,10 @@ double distance_to_line(const Vec3& point, const Vec3& pivot, const Vec3& axis) 
   return norm(sub(r, scale(axis, dot(r, axis))));
 }
 
-double line_distance(const Vec3& p1, const Vec3& a1, const Vec3& p2, const Vec3& a2) {
+double line_distance(const Vec3& p1, const Vec3& a1_in, const Vec3& p2, const Vec3& a2_in) {
+  // Unit directions first: the parallel test and the fallback (distance of p2 to line 1) assume them.
+  const Vec3 a1 = scale(a1_in, 1.0 / std::max(norm(a1_in), 1e-12));
+  const Vec3 a2 = scale(a2_in, 1.0 / std::max(norm(a2_in), 1e-12));
   const Vec3 n = cross(a1, a2);
   const double nn = norm(n);
   if (nn < 1e-6) return distance_to_line(p2, p1, a1);
@@ -40,8 +43,11 @@ double line_distance(const Vec3& p1, const Vec3& a1, const Vec3& p2, const Vec3&
 }
 
 double axis_angle_deg(const Vec3& a, const Vec3& b) {
-  const double c = std::abs(dot(a, b)) / std::max(norm(a) * norm(b), 1e-12);
-  return std::acos(std::min(1.0, c)) * 180.0 / M_PI;
+  // atan2(|a x b|, |a.b|) instead of acos of the cosine: exact near 0° (acos loses half the digits there), in
+  // [0°, 90°] by construction, never NaN from rounding. A zero or non-finite axis is the worst answer (90°).
+  const double s = norm(cross(a, b)), c = std::abs(dot(a, b));
+  if (!std::isfinite(s) || !std::isfinite(c) || !(norm(a) > 1e-12) || !(norm(b) > 1e-12)) return 90.0;
+  return std::atan2(s, c) * 180.0 / M_PI;
 }
 
 std::optional<Vec3> pivot_from_distances(const std::vector<Vec3>& centres, const std::vector<double>& distances,

@@ -23,9 +23,11 @@ using Vec3 = std::array<double, 3>;
 
 Vec3 canonical_axis(const Vec3& axis);  // unit, canonical sign; throws on a zero vector
 double distance_to_line(const Vec3& point, const Vec3& pivot, const Vec3& axis);  // axis unit
-// Distance between two lines (pivot, unit axis); parallel lines: the distance of p2 to line 1.
+// Distance between two lines (pivot, axis; axes need not be unit); parallel lines (|a1 x a2| < 1e-6 after
+// normalising): the distance of p2 to line 1.
 double line_distance(const Vec3& p1, const Vec3& a1, const Vec3& p2, const Vec3& a2);
-// Angle between two axes in degrees, the minimum over ±b.
+// Angle between two axes in degrees, the minimum over ±b, in [0, 90]: atan2(|a x b|, |a.b|), so rounding never
+// gives NaN (the cosine form needs clipping); a zero or non-finite axis gives 90.
 double axis_angle_deg(const Vec3& a, const Vec3& b);
 // The axis line's point nearest the origin from voxel centres and their distances to it; nullopt with fewer
 // than 2 voxels.

@@ -8,7 +8,7 @@ cd "$(dirname "$0")/.."
 
 PKGS=(build-essential cmake git pkg-config
       libeigen3-dev libhdf5-dev libbullet-dev liburdfdom-dev liburdfdom-tools libpcl-dev
-      libyaml-cpp-dev libcli11-dev libtinyobjloader-dev libstb-dev libgtest-dev libopenblas-dev)
+      libyaml-cpp-dev libcli11-dev libtinyobjloader-dev libstb-dev libgtest-dev libopenblas-dev libjsoncpp-dev)
 if [[ "${SFA_BENCH_DEPS:-0}" == 1 ]]; then
   PKGS+=(python3-torch python3-numpy python3-h5py)
 fi

@@ -2,23 +2,11 @@
 #include <gtest/gtest.h>
 
 #include "infer/chamfer_distance.h"
+#include "tests/infer/test_meshes.h"
 
 using namespace sfa::infer;
 
-namespace {
-// Axis-aligned box [lo, hi] as 12 triangles.
-TriangleMesh box(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
-  TriangleMesh m;
-  for (int i = 0; i < 8; ++i)
-    m.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.emplace_back(q[0], q[1], q[2]);
-    m.triangles.emplace_back(q[0], q[2], q[3]);
-  }
-  return m;
-}
-}  // namespace
+using sfa::infer::testing::box_mesh;
 
 TEST(ChamferDistance, PointSetsByHand) {
   // a -> b: (0.1² + (1 + 0.1²)) / 2 = 0.51; b -> a: 0.1² = 0.01; × 1000.
@@ -58,8 +46,9 @@ TEST(ChamferDistance, UnitCubeAgainstItselfShiftedByATenth) {
   // 10k samples add the nearest-sample gap where the surfaces coincide (2D spacing of 10k points over an area
   // of 6: E d² = 1/(π·1667) ≈ 1.9e-4 on ~60 % of the area, ≈ +0.11 per direction), so the sampled value sits a
   // little above the continuous one.
-  const TriangleMesh a = box({0, 0, 0}, {1, 1, 1}), b = box({0.1f, 0, 0}, {1.1f, 1, 1});
+  const TriangleMesh a = box_mesh({0, 0, 0}, {1, 1, 1}), b = box_mesh({0.1f, 0, 0}, {1.1f, 1, 1});
   const double cd = mesh_chamfer_distance(a, b, 10000, 3);
+  RecordProperty("chamfer_x1000", std::to_string(cd));
   EXPECT_GT(cd, 6.2889);
   EXPECT_LT(cd, 6.2889 + 0.5);
   EXPECT_NEAR(mesh_chamfer_distance(a, a, 10000, 3), 0.0, 0.6);  // only the sampling gap, both directions

@@ -1,20 +1,22 @@
 #include "datagen/objects/load_object.h"
 
 #include <console_bridge/console.h>
-#include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
-#include <fstream>
+#include <cstdio>
 #include <map>
 #include <mutex>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
+#include "datagen/objects/bounded_file.h"
+#include "datagen/objects/contained_path.h"
 #include "datagen/objects/normalize.h"
 #include "datagen/objects/obj_mesh.h"
 #include "datagen/objects/object_meta.h"
+#include "datagen/objects/primitive_mesh.h"
+#include "datagen/objects/urdf_checks.h"
 
 namespace sfa::datagen {
 
@@ -47,45 +49,6 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, const f
   return model;
 }
 
-struct RawUrdf {
-  std::vector<std::string> joint_order;  // joint names in file order (used to keep a stable joint order)
-  std::string xml_for_urdfdom;           // the document with <limit> completed (see below)
-};
-
-// Checks done on the raw XML before urdfdom sees it:
-// - urdfdom silently defaults a missing <axis> to (1,0,0); a movable joint without one is a broken file.
-// - urdfdom 3 rejects a <limit> without effort/velocity, which PartNet-Mobility files never write; they mean
-//   nothing for a kinematic model, so they are filled in as 0.
-RawUrdf check_raw_xml(const std::string& xml, const fs::path& file) {
-  TiXmlDocument doc;
-  doc.Parse(xml.c_str());
-  if (doc.Error())
-    fail(file, std::string("malformed XML: ") + doc.ErrorDesc() + " (line " + std::to_string(doc.ErrorRow()) +
-                   ", column " + std::to_string(doc.ErrorCol()) + ")");
-  TiXmlElement* robot = doc.RootElement();
-  if (!robot || std::string(robot->Value()) != "robot") fail(file, "root element is not <robot>");
-  RawUrdf raw;
-  for (TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const char* name = j->Attribute("name");
-    const char* type = j->Attribute("type");
-    const std::string n = name ? name : "?", t = type ? type : "";
-    if (t == "floating" || t == "planar") fail(file, "joint '" + n + "' has unsupported type '" + t + "'");
-    if (t == "revolute" || t == "continuous" || t == "prismatic") {
-      const TiXmlElement* axis = j->FirstChildElement("axis");
-      if (!axis || !axis->Attribute("xyz")) fail(file, "movable joint '" + n + "' (" + t + ") has no <axis xyz>");
-    }
-    for (TiXmlElement* limit = j->FirstChildElement("limit"); limit; limit = limit->NextSiblingElement("limit")) {
-      if (!limit->Attribute("effort")) limit->SetAttribute("effort", "0");
-      if (!limit->Attribute("velocity")) limit->SetAttribute("velocity", "0");
-    }
-    raw.joint_order.push_back(n);
-  }
-  TiXmlPrinter printer;
-  doc.Accept(&printer);
-  raw.xml_for_urdfdom = printer.CStr();
-  return raw;
-}
-
 Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
   t.linear() = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized()
@@ -97,33 +60,57 @@ Eigen::Isometry3d to_isometry(const urdf::Pose& p) {
 // Loads meshes once per file per object (PartNet uses the same OBJ for <visual> and <collision>).
 struct MeshLoader {
   fs::path urdf_file, dir;
+  ContainedPaths paths;
   TextureMeanCache textures;
   std::map<fs::path, Mesh> loaded;
 
-  // The mesh of one <visual>/<collision> element in its link's frame (origin and mesh scale applied).
-  Mesh element_mesh(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin, const std::string& link,
-                    const char* element) {
-    if (!geometry) fail(urdf_file, "link '" + link + "' has a <" + element + "> without geometry");
-    if (geometry->type != urdf::Geometry::MESH)
-      fail(urdf_file, "link '" + link + "' <" + element + ">: only <mesh> geometry is supported");
-    const auto& m = static_cast<const urdf::Mesh&>(*geometry);
-    std::string name = m.filename;
-    if (name.rfind("file://", 0) == 0) name = name.substr(7);
-    const fs::path path = (fs::path(name).is_absolute() ? fs::path(name) : dir / name).lexically_normal();
-    if (!fs::is_regular_file(path))
-      fail(urdf_file, "link '" + link + "' <" + element + "> mesh '" + m.filename + "' not found (" +
-                          path.string() + ")");
+  // The geometry in its own frame: an OBJ file, or a tessellated primitive (primitive_mesh.h) in `color`.
+  Mesh geometry_mesh(const urdf::Geometry& geometry, const Eigen::Vector3f& color, const std::string& link,
+                     const char* element) {
+    switch (geometry.type) {
+      case urdf::Geometry::BOX: {
+        const auto& d = static_cast<const urdf::Box&>(geometry).dim;
+        return box_mesh(Eigen::Vector3d(d.x, d.y, d.z), color);
+      }
+      case urdf::Geometry::CYLINDER: {
+        const auto& c = static_cast<const urdf::Cylinder&>(geometry);
+        return cylinder_mesh(c.radius, c.length, color);
+      }
+      case urdf::Geometry::SPHERE: return sphere_mesh(static_cast<const urdf::Sphere&>(geometry).radius, color);
+      case urdf::Geometry::MESH: break;
+      default: fail(urdf_file, "link '" + link + "' <" + element + ">: unsupported geometry type");
+    }
+    const auto& m = static_cast<const urdf::Mesh&>(geometry);
+    const std::string what = "link '" + link + "' <" + element + "> mesh";
+    const fs::path path = paths.resolve(dir, m.filename, urdf_file, what);
+    if (!fs::is_regular_file(path)) fail(urdf_file, what + " '" + m.filename + "' not found (" + path.string() + ")");
     auto it = loaded.find(path);
-    if (it == loaded.end()) it = loaded.emplace(path, load_obj_mesh(path, textures)).first;
+    if (it == loaded.end()) it = loaded.emplace(path, load_obj_mesh(path, textures, paths)).first;
     Mesh mesh = it->second;
+    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
+    for (auto& v : mesh.vertices) v = scale.cwiseProduct(v.cast<double>()).cast<float>();
+    return mesh;
+  }
+
+  // The mesh of one <visual>/<collision> element in its link's frame (origin and mesh scale applied).
+  Mesh element_mesh(const urdf::GeometrySharedPtr& geometry, const urdf::Pose& origin, const Eigen::Vector3f& color,
+                    const std::string& link, const char* element) {
+    if (!geometry) fail(urdf_file, "link '" + link + "' has a <" + element + "> without geometry");
     const Eigen::Isometry3d t = to_isometry(origin);
     if (!t.matrix().allFinite())
       fail(urdf_file, "link '" + link + "' <" + element + "> has a non-finite <origin>");
-    const Eigen::Vector3d scale(m.scale.x, m.scale.y, m.scale.z);
-    for (auto& v : mesh.vertices) v = (t * scale.cwiseProduct(v.cast<double>())).cast<float>();
+    Mesh mesh = geometry_mesh(*geometry, color, link, element);
+    for (auto& v : mesh.vertices) v = (t * v.cast<double>()).cast<float>();
     return mesh;
   }
 };
+
+// A primitive's colour: its visual's URDF <material> colour when there is one (OBJ meshes take theirs from the MTL).
+Eigen::Vector3f visual_color(const urdf::Visual& v) {
+  if (v.material && (v.material->color.r > 0 || v.material->color.g > 0 || v.material->color.b > 0))
+    return Eigen::Vector3f(v.material->color.r, v.material->color.g, v.material->color.b);
+  return kDefaultMeshColor;
+}
 
 void append(Mesh& into, const Mesh& piece) {
   const int base = int(into.vertices.size());
@@ -132,18 +119,10 @@ void append(Mesh& into, const Mesh& piece) {
   into.face_colors.insert(into.face_colors.end(), piece.face_colors.begin(), piece.face_colors.end());
 }
 
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) fail(file, "cannot read");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return buf.str();
-}
-
 // The URDF at `urdf_file` with meshes relative to `dir`, not yet normalised.
 ArticulatedObject read_urdf(const fs::path& urdf_file, const fs::path& dir) {
-  const std::string xml = read_text(urdf_file);
-  const RawUrdf raw = check_raw_xml(xml, urdf_file);
+  const std::string xml = read_bounded_file(urdf_file, kMaxUrdfBytes, "URDF");
+  const RawUrdf raw = check_raw_urdf(xml, urdf_file);
   const std::vector<std::string>& joint_file_order = raw.joint_order;
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(raw.xml_for_urdfdom, urdf_file);
 
@@ -175,15 +154,16 @@ ArticulatedObject read_urdf(const fs::path& urdf_file, const fs::path& dir) {
     if (ordered.size() == before) fail(urdf_file, "joints do not form a tree below root link '" + root_name + "'");
   }
 
-  MeshLoader meshes{urdf_file, dir, {}, {}};
+  MeshLoader meshes{urdf_file, dir, ContainedPaths(dir), {}, {}};
   obj.root_link = 0;
   for (const auto& name : link_names) {
     const urdf::LinkConstSharedPtr link = model->getLink(name);
     Link out;
     out.name = name;
-    for (const auto& v : link->visual_array) append(out.visual, meshes.element_mesh(v->geometry, v->origin, name, "visual"));
+    for (const auto& v : link->visual_array)
+      append(out.visual, meshes.element_mesh(v->geometry, v->origin, visual_color(*v), name, "visual"));
     for (const auto& c : link->collision_array)
-      out.collision.push_back(meshes.element_mesh(c->geometry, c->origin, name, "collision"));
+      out.collision.push_back(meshes.element_mesh(c->geometry, c->origin, kDefaultMeshColor, name, "collision"));
     obj.links.push_back(std::move(out));
   }
   for (const auto& j : ordered) {
@@ -214,6 +194,9 @@ ArticulatedObject read_urdf(const fs::path& urdf_file, const fs::path& dir) {
         out.upper = std::max(j->limits->lower, j->limits->upper) + 0.0;
         if (!std::isfinite(out.lower) || !std::isfinite(out.upper))
           fail(urdf_file, "joint '" + j->name + "' has non-finite limits");
+        if (j->limits->lower > j->limits->upper)  // a documented repair: some exporters write them reversed
+          std::fprintf(stderr, "sfa: warning: %s: joint '%s' has lower limit %g > upper limit %g; using [%g, %g]\n",
+                       urdf_file.c_str(), j->name.c_str(), j->limits->lower, j->limits->upper, out.lower, out.upper);
       }
     }
     obj.links[out.child_link].parent_joint = int(obj.joints.size());

@@ -3,42 +3,89 @@
 #include <tiny_obj_loader.h>
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <unordered_map>
+
+#include "datagen/objects/bounded_file.h"
+#include "datagen/objects/obj_text_check.h"
 
 namespace sfa::datagen {
 
 namespace {
 
+// map_Kd paths are relative to the MTL file's folder (PartNet: "../images/texture_0.jpg"); they must stay
+// inside the object folder (contained_path.h).
 Eigen::Vector3f material_color(const tinyobj::material_t& m, const std::filesystem::path& mtl_dir,
-                               TextureMeanCache& textures) {
+                               const std::filesystem::path& mtl_file, TextureMeanCache& textures,
+                               const ContainedPaths& paths) {
   Eigen::Vector3f kd(m.diffuse[0], m.diffuse[1], m.diffuse[2]);
+  kd = kd.cwiseMax(0.0f).cwiseMin(1.0f);  // MTL allows Kd > 1; a face colour is in [0, 1]
   if (m.diffuse_texname.empty()) return kd;
-  // map_Kd paths are relative to the MTL file's folder (PartNet: "../images/texture_0.jpg").
-  std::filesystem::path tex = (mtl_dir / m.diffuse_texname).lexically_normal();
+  const std::filesystem::path tex = paths.resolve(mtl_dir, m.diffuse_texname, mtl_file, "map_Kd texture");
   auto it = textures.find(tex);
   if (it == textures.end()) it = textures.emplace(tex, texture_mean_color(tex)).first;
   return kd.cwiseProduct(it->second);  // MTL: the texture is modulated by Kd
 }
 
+// tinyobjloader's hook for `mtllib NAME`: resolves NAME inside the allowed folders, checks the text, parses it.
+// A missing MTL keeps tinyobjloader's behaviour (default material, faces grey); a path that escapes the object
+// folder or a malformed MTL is remembered and thrown after LoadObj returns (tinyobjloader is not exception-safe).
+class ContainedMaterialReader : public tinyobj::MaterialReader {
+ public:
+  ContainedMaterialReader(const std::filesystem::path& obj_file, const ContainedPaths& paths)
+      : obj_file_(obj_file), paths_(paths) {}
+  bool operator()(const std::string& name, std::vector<tinyobj::material_t>* materials,
+                  std::map<std::string, int>* material_map, std::string* warn, std::string* err) override {
+    try {
+      const std::filesystem::path mtl = paths_.resolve(obj_file_.parent_path(), name, obj_file_, "mtllib");
+      if (!std::filesystem::exists(mtl)) return false;
+      const std::string text = read_bounded_file(mtl, kMaxMtlBytes, "MTL file");
+      check_mtl_text(text, mtl);
+      std::istringstream in(text);
+      tinyobj::LoadMtl(material_map, materials, &in, warn, err);
+      mtl_files_.resize(materials->size(), mtl);
+      return true;
+    } catch (const std::exception& e) {
+      if (error_.empty()) error_ = e.what();
+      return false;
+    }
+  }
+  const std::string& error() const { return error_; }
+  // The MTL file that defined material i (for map_Kd paths relative to it).
+  const std::vector<std::filesystem::path>& mtl_files() const { return mtl_files_; }
+
+ private:
+  std::filesystem::path obj_file_;
+  const ContainedPaths& paths_;
+  std::string error_;
+  std::vector<std::filesystem::path> mtl_files_;
+};
+
 }  // namespace
 
-Mesh load_obj_mesh(const std::filesystem::path& path, TextureMeanCache& textures) {
+Mesh load_obj_mesh(const std::filesystem::path& path, TextureMeanCache& textures, const ContainedPaths& paths) {
   const std::string file = path.string();
   if (!std::filesystem::is_regular_file(path)) throw std::runtime_error(file + ": mesh file not found");
+  const std::string text = read_bounded_file(path, kMaxObjBytes, "OBJ mesh");
+  check_obj_text(text, path);
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;
   std::string warn, err;
-  const std::filesystem::path dir = path.parent_path();
-  const std::string mtl_dir = dir.empty() ? std::string("./") : dir.string() + "/";
-  if (!tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, file.c_str(), mtl_dir.c_str(),
-                        /*triangulate=*/true))
-    throw std::runtime_error(file + ": cannot parse OBJ: " + err);
+  std::istringstream in(text);
+  ContainedMaterialReader mtl_reader(path, paths);
+  const bool parsed =
+      tinyobj::LoadObj(&attrib, &shapes, &materials, &warn, &err, &in, &mtl_reader, /*triangulate=*/true);
+  if (!mtl_reader.error().empty()) throw std::runtime_error(mtl_reader.error());
+  if (!parsed) throw std::runtime_error(file + ": cannot parse OBJ: " + err);
 
   std::vector<Eigen::Vector3f> material_colors;
   material_colors.reserve(materials.size());
-  for (const auto& m : materials) material_colors.push_back(material_color(m, dir, textures));
+  for (size_t i = 0; i < materials.size(); ++i) {
+    const std::filesystem::path& mtl = i < mtl_reader.mtl_files().size() ? mtl_reader.mtl_files()[i] : path;
+    material_colors.push_back(material_color(materials[i], mtl.parent_path(), mtl, textures, paths));
+  }
 
   Mesh mesh;
   std::unordered_map<int, int> remap;  // OBJ vertex index -> index in mesh.vertices (only used vertices kept)

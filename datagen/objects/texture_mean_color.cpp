@@ -5,12 +5,18 @@
 
 #include <stdexcept>
 
+#include "datagen/objects/bounded_file.h"
 #include "datagen/objects/obj_mesh.h"
 
 namespace sfa::datagen {
 
 Eigen::Vector3f texture_mean_color(const std::filesystem::path& path) {
+  check_file_size(path, kMaxTextureBytes, "texture image");
   int w = 0, h = 0, channels = 0;
+  // A small file can declare a huge image: check the header's size before decoding.
+  if (stbi_info(path.string().c_str(), &w, &h, &channels) && (long long)w * h > kMaxTexturePixels)
+    throw std::runtime_error(path.string() + ": texture image is " + std::to_string(w) + "x" + std::to_string(h) +
+                             " pixels, over the limit of " + std::to_string(kMaxTexturePixels));
   // Ask for 3 channels: grey and RGBA images are expanded/dropped to RGB by stb.
   unsigned char* pixels = stbi_load(path.string().c_str(), &w, &h, &channels, 3);
   if (!pixels) {

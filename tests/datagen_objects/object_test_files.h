@@ -1,10 +1,14 @@
 // Writes small object folders (mobility.urdf + OBJ) into a fresh temporary directory, for error-case tests.
 #pragma once
+#include <gtest/gtest.h>
+
 #include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <unistd.h>
+
+#include "datagen/objects/load_object.h"
 
 namespace sfa::datagen::testing {
 
@@ -51,5 +55,16 @@ inline std::string one_joint_urdf(const std::string& base_mesh, const std::strin
 inline const char* kRevoluteJointXml =
     "  <joint name=\"hinge\" type=\"revolute\"><origin xyz=\"0 0 0\"/><axis xyz=\"0 0 1\"/>"
     "<parent link=\"base\"/><child link=\"part\"/><limit lower=\"0\" upper=\"1\"/></joint>";
+
+// Runs load_object and returns the message of the runtime_error it must throw.
+inline std::string load_error(const std::filesystem::path& dir) {
+  try {
+    load_object(dir);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "load_object(" << dir << ") did not throw";
+  return "";
+}
 
 }  // namespace sfa::datagen::testing

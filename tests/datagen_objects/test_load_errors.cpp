@@ -8,20 +8,10 @@ namespace sfa::datagen {
 namespace {
 
 using testing::box_obj;
+using testing::load_error;
 using testing::kRevoluteJointXml;
 using testing::one_joint_urdf;
 using testing::TempObjectDir;
-
-// Runs load_object and returns the message of the runtime_error it must throw.
-std::string load_error(const std::filesystem::path& dir) {
-  try {
-    load_object(dir);
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "load_object(" << dir << ") did not throw";
-  return "";
-}
 
 void write_valid_meshes(const TempObjectDir& d) {
   d.write("textured_objs/base.obj", box_obj(0, 1, 1, 1));
@@ -139,7 +129,7 @@ TEST(LoadErrors, MissingTextureNamesTheImage) {
   d.write("mobility.urdf", one_joint_urdf("textured_objs/base.obj", "textured_objs/tex.obj", kRevoluteJointXml));
   const std::string msg = load_error(d.path());
   EXPECT_NE(msg.find("missing.png"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("cannot decode texture"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("texture image not found"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "app/commands.h"
+#include "datagen/cli/whole_number_range.h"
 #include "datagen/episodes/datagen_job.h"
 
 #ifndef SFA_GIT_REV
@@ -20,14 +21,18 @@ void add_datagen_command(CLI::App& app) {
   cmd->add_option("--objects", job.objects,
                   "procedural:train | procedural:unseen | procedural:all, or a folder of PartNet-Mobility-layout objects")
       ->required();
-  cmd->add_option("--count", job.count, "Episodes (one object each); 0 with a folder = every object once")
-      ->default_val(0);
+  cmd->add_option("--count", job.count, "Episodes (one object each), 0..1000000; 0 with a folder = every object once")
+      ->default_val(0)
+      ->check(whole_number_range(0, 1e6));
   cmd->add_option("--out", out, "Output .h5 (an interrupted run resumes from <out>.partial)")->required();
   cmd->add_option("--seed", job.seed, "Global seed; per-object seeds derive from it and the episode index")
-      ->default_val(0);
+      ->default_val(0)
+      ->check(whole_number_range(0, 18446744073709551615.0L));
   cmd->add_option("--split", job.split,
                   "train | val | test: tag and disjoint seed range (default: test for procedural:unseen, else train)");
-  cmd->add_option("--threads", job.threads, "Worker threads (default: OpenMP's, i.e. all cores)")->default_val(0);
+  cmd->add_option("--threads", job.threads, "Worker threads, 0..1024 (default 0: OpenMP's, i.e. all cores)")
+      ->default_val(0)
+      ->check(whole_number_range(0, 1024));
   cmd->add_flag("--overwrite", job.overwrite, "Replace an existing output file");
   cmd->add_flag("!--no-progress", job.progress, "No progress line on stderr");
   cmd->callback([] {

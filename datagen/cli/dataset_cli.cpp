@@ -20,7 +20,9 @@ void add_dataset_command(CLI::App& app) {
   });
   auto* check = cmd->add_subcommand("check", "Arrays finite, labels in range, flow consistent with the stored joint motion");
   check->add_option("FILE", check_file, "Dataset .h5")->required();
-  check->add_option("--flow-tolerance", tolerance, "Max |flow - rigid joint motion| per point")->default_val(1e-4);
+  check->add_option("--flow-tolerance", tolerance, "Max |flow - rigid joint motion| per point, 0..1")
+      ->default_val(1e-4)
+      ->check(CLI::Range(0.0, 1.0));
   check->callback([] {
     const datagen::dataset::CheckReport r = datagen::dataset::check_dataset(check_file, tolerance);
     for (const std::string& p : r.problems) std::printf("problem: %s\n", p.c_str());

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/commands.h"
+#include "datagen/cli/whole_number_range.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/observe/inspect_image.h"
 #include "datagen/render/rgb_image.h"
@@ -57,7 +58,9 @@ void add_inspect_command(CLI::App& app) {
   cmd->add_option("object_dir", *object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)")
       ->required();
   cmd->add_option("--out", *out, "PNG to write")->capture_default_str();
-  cmd->add_option("--size", *size, "pixels per tile (the image is a 3x3 grid of tiles)")->capture_default_str();
+  cmd->add_option("--size", *size, "pixels per tile (the image is a 3x3 grid of tiles), 16..1024")
+      ->capture_default_str()
+      ->check(whole_number_range(16, 1024));
   cmd->callback([=] { inspect(*object_dir, *out, *size); });
 }
 

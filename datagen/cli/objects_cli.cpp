@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "app/commands.h"
+#include "datagen/cli/whole_number_range.h"
 #include "datagen/procedural/categories.h"
 #include "datagen/procedural/writer.h"
 
@@ -73,8 +74,10 @@ void add_objects_command(CLI::App& app) {
   static GenerateOptions opts;
   gen->add_option("--category", opts.category, "One category (see `sfa objects categories`)");
   gen->add_option("--split", opts.split, "train | unseen | all: --count objects of every category of the split");
-  gen->add_option("--count", opts.count, "Objects per category")->default_val(1);
-  gen->add_option("--seed", opts.seed, "Seed of the first object; object i gets seed + i")->default_val(0);
+  gen->add_option("--count", opts.count, "Objects per category, 1..10000")->default_val(1)->check(whole_number_range(1, 1e4));
+  gen->add_option("--seed", opts.seed, "Seed of the first object; object i gets seed + i")
+      ->default_val(0)
+      ->check(whole_number_range(0, 18446744073709551615.0L));
   gen->add_option("--out", opts.out, "Output folder (created)")->required();
   gen->add_flag("--overwrite", opts.overwrite, "Replace existing object folders instead of keeping them");
   gen->callback([] { generate(opts); });

@@ -65,6 +65,9 @@ TriangleMesh extract_part_mesh(const float* part_probability, const models::Voxe
                                const PartMeshConfig& config) {
   if (config.upsample < 1)
     throw std::invalid_argument("part mesh: upsample must be >= 1, got " + std::to_string(config.upsample));
+  if (!part_probability) throw std::invalid_argument("part mesh: no probability volume given");
+  if (!(config.min_island_area_fraction >= 0.0 && config.min_island_area_fraction <= 1.0))
+    throw std::invalid_argument("part mesh: min_island_area_fraction must lie in [0, 1]");
   if (!(config.iso_level > 0.0f && config.iso_level < 1.0f))
     throw std::invalid_argument("part mesh: iso_level must lie in (0, 1), got " + std::to_string(config.iso_level));
   if (grid.resolution < 1 || !(grid.extent > 0) || !std::isfinite(grid.min[0] + grid.min[1] + grid.min[2]))
@@ -120,6 +123,8 @@ TriangleMesh extract_part_mesh(const float* part_probability, const models::Voxe
   scalars->SetNumberOfTuples(fine[0] * fine[1] * fine[2]);
   float* out = scalars->GetPointer(0);
   auto at = [&](int64_t i, int64_t j, int64_t k) { return coarse_values[(i * coarse[1] + j) * coarse[2] + k]; };
+  // Every fine sample is independent, so any thread count gives the same volume.
+#pragma omp parallel for schedule(static)
   for (int64_t z = 0; z < fine[2]; ++z) {
     int64_t k0;
     float wz;

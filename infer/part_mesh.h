@@ -19,7 +19,8 @@ struct PartMeshConfig {
 
 // part_probability: v^3 values of H[..., i] in [0, 1], linear index (i*v + j)*v + k with i along x (SPEC §2).
 // Returns an empty mesh when no voxel reaches the iso level. Throws std::invalid_argument on a bad config
-// (upsample < 1, iso level outside (0, 1)), an invalid grid or a non-finite probability.
+// (upsample < 1, iso level outside (0, 1), island fraction outside [0, 1]), an invalid grid, a null volume or a
+// non-finite probability.
 TriangleMesh extract_part_mesh(const float* part_probability, const models::VoxelGrid& grid,
                                const PartMeshConfig& config = {});
 

@@ -67,10 +67,12 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
+// Positive definite, and physical: the principal moments satisfy the triangle inequality (MuJoCo rejects others).
 bool positive_definite(const urdf::Inertial& i) {
   Eigen::Matrix3d m;
   m << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
-  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0;
+  const Eigen::Vector3d e = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues();  // ascending
+  return e[0] > 0 && e[0] + e[1] >= e[2] * (1 - 1e-9);
 }
 
 TEST(UrdfExport, PassesCheckUrdf) {

@@ -1,0 +1,198 @@
+// The ICP baseline (infer/heuristic_perception.h) on synthetic rigid motions of a box.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <random>
+
+#include "infer/articulated_model.h"
+#include "infer/heuristic_perception.h"
+#include "infer/metrics.h"
+#include "models/voxel_volume.h"
+
+using namespace sfa;
+using namespace sfa::infer;
+using Eigen::Vector3d;
+using Eigen::Vector3f;
+
+namespace {
+
+// `n` random points on the surface of the box [lo, hi] (area-weighted faces) with their outward normals.
+std::vector<OrientedPoint> box_surface(const Vector3f& lo, const Vector3f& hi, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  const Vector3f e = hi - lo;
+  const float areas[3] = {e.y() * e.z(), e.x() * e.z(), e.x() * e.y()};  // faces normal to x, y, z
+  const float total = areas[0] + areas[1] + areas[2];
+  std::vector<OrientedPoint> out;
+  for (int i = 0; i < n; ++i) {
+    const float pick = u(rng) * total;
+    const int axis = pick < areas[0] ? 0 : pick < areas[0] + areas[1] ? 1 : 2;
+    OrientedPoint q;
+    q.position = Vector3f(lo.x() + u(rng) * e.x(), lo.y() + u(rng) * e.y(), lo.z() + u(rng) * e.z());
+    const bool high = u(rng) < 0.5f;
+    q.position[axis] = high ? hi[axis] : lo[axis];
+    q.normal[axis] = high ? 1.0f : -1.0f;
+    out.push_back(q);
+  }
+  return out;
+}
+
+std::vector<OrientedPoint> moved(const std::vector<OrientedPoint>& pts, const Eigen::Isometry3d& m) {
+  std::vector<OrientedPoint> out;
+  for (const auto& p : pts) {
+    OrientedPoint q;
+    q.position = (m * p.position.cast<double>()).cast<float>();
+    q.normal = (m.linear() * p.normal.cast<double>()).cast<float>();
+    out.push_back(q);
+  }
+  return out;
+}
+
+// P_t = `sparse` (as FPS leaves it: xyz, normal, rgb 0); V_t = occupancy of the `dense` cloud (as datagen
+// voxelises the fused cloud before sampling).
+Frame frame_of(const std::vector<OrientedPoint>& sparse, const std::vector<OrientedPoint>& dense,
+               const models::VoxelGrid& grid) {
+  const int64_t v = grid.resolution;
+  Frame f;
+  f.points = Tensor::zeros({static_cast<int64_t>(sparse.size()), 9});
+  f.voxels = Tensor::zeros({7, v, v, v});
+  float* p = f.points.data<float>();
+  float* occ = f.voxels.data<float>();
+  for (size_t i = 0; i < sparse.size(); ++i)
+    for (int a = 0; a < 3; ++a) p[i * 9 + a] = sparse[i].position[a], p[i * 9 + 3 + a] = sparse[i].normal[a];
+  for (const auto& q : dense) {
+    int64_t idx[3];
+    for (int a = 0; a < 3; ++a)
+      idx[a] = static_cast<int64_t>(std::floor((q.position[a] - grid.min[a]) / grid.voxel_size()));
+    occ[(idx[0] * v + idx[1]) * v + idx[2]] = 1.0f;
+  }
+  return f;
+}
+
+// Sparse points and dense voxels of the boxes, box b moved by motions[b], sampled independently per `seed` (as
+// two renders would).
+Frame observe(const std::vector<std::pair<Vector3f, Vector3f>>& boxes, const std::vector<Eigen::Isometry3d>& motions,
+              unsigned seed, const models::VoxelGrid& grid) {
+  std::vector<OrientedPoint> sparse, dense;
+  for (size_t b = 0; b < boxes.size(); ++b) {
+    const auto s = moved(box_surface(boxes[b].first, boxes[b].second, 1000, seed * 10 + b), motions[b]);
+    const auto d = moved(box_surface(boxes[b].first, boxes[b].second, 40000, seed * 10 + b + 5), motions[b]);
+    sparse.insert(sparse.end(), s.begin(), s.end());
+    dense.insert(dense.end(), d.begin(), d.end());
+  }
+  return frame_of(sparse, dense, grid);
+}
+
+// A door-like slab hinged at (-0.3, -0.4) about an axis tilted off the grid axes, beside a fixed base block.
+struct Scene {
+  models::VoxelGrid grid;
+  Vector3d axis = Vector3d(0.1, 0.2, 1.0).normalized();
+  Vector3d pivot = Vector3d(-0.3, -0.4, 0.0);
+  Frame before, after;
+};
+
+const std::pair<Vector3f, Vector3f> kBase{{-0.5f, 0.0f, -0.5f}, {0.5f, 0.6f, 0.5f}};
+
+Scene rotated_door(double degrees) {
+  Scene s;
+  s.grid.resolution = 48;
+  const std::pair<Vector3f, Vector3f> door{{-0.3f, -0.45f, -0.4f}, {0.4f, -0.35f, 0.4f}};
+  const Eigen::Isometry3d open =
+      Eigen::Translation3d(s.pivot) * Eigen::AngleAxisd(degrees * M_PI / 180, s.axis) * Eigen::Translation3d(-s.pivot);
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  s.before = observe({kBase, door}, {still, still}, 1, s.grid);
+  s.after = observe({kBase, door}, {still, open}, 2, s.grid);
+  return s;
+}
+
+}  // namespace
+
+TEST(HeuristicJoint, ScrewAxisOfAKnownRotation) {
+  // 30° about the axis (0, 0, 1) through (0.5, -0.2, 0): exactly revolute, pivot on that line.
+  const Vector3d axis(0, 0, 1), pivot(0.5, -0.2, 0);
+  const Eigen::Isometry3d m =
+      Eigen::Translation3d(pivot) * Eigen::AngleAxisd(M_PI / 6, axis) * Eigen::Translation3d(-pivot);
+  RigidMotion r;
+  r.rotation = m.linear();
+  r.translation = m.translation();
+  const StepJoint j = joint_from_rigid_motion(r, {0.9, 0, 0.3}, 5.0);
+  EXPECT_EQ(j.type, kRevolute);
+  EXPECT_NEAR(axis_angle_error_deg(j.axis, axis), 0.0, 1e-9);
+  EXPECT_NEAR(axis_position_error(j.pivot, j.axis, pivot, axis), 0.0, 1e-9);
+  EXPECT_NEAR(j.pivot.z(), 0.3, 1e-9);  // the axis point nearest the given centre
+  EXPECT_NEAR(j.amount * j.axis.dot(axis), M_PI / 6, 1e-9);
+  // A pure translation is prismatic along it.
+  RigidMotion t;
+  t.translation = {0, 0.3, 0.4};
+  const StepJoint p = joint_from_rigid_motion(t, {1, 2, 3}, 5.0);
+  EXPECT_EQ(p.type, kPrismatic);
+  EXPECT_NEAR(axis_angle_error_deg(p.axis, {0, 0.6, 0.8}), 0.0, 1e-9);
+  EXPECT_NEAR(p.amount, 0.5, 1e-12);
+}
+
+TEST(HeuristicPerception, RotatedDoorGivesItsAxisAndPivot) {
+  const Scene s = rotated_door(-30);  // opens away from the base block
+  HeuristicPerception heuristic(s.grid);
+  const PerceptionStep step = heuristic.update(models::initial_history(s.before.voxels), s.before, s.after);
+  ASSERT_TRUE(step.moved);
+  ASSERT_TRUE(step.has_joint);
+  EXPECT_EQ(step.part_label, 2);
+  EXPECT_EQ(step.joint.type, kRevolute);
+  RecordProperty("axis_error_deg", std::to_string(axis_angle_error_deg(step.joint.axis, s.axis)));
+  RecordProperty("pivot_error", std::to_string(axis_position_error(step.joint.pivot, step.joint.axis, s.pivot, s.axis)));
+  RecordProperty("angle_deg", std::to_string(std::abs(step.joint.amount) * 180 / M_PI));
+  EXPECT_LT(axis_angle_error_deg(step.joint.axis, s.axis), 1.0);
+  EXPECT_LT(axis_position_error(step.joint.pivot, step.joint.axis, s.pivot, s.axis), 0.02);
+  EXPECT_NEAR(std::abs(step.joint.amount) * 180 / M_PI, 30.0, 1.5);
+  // The history is one-hot; label 2 sits on the door's new pose (centre pivot + R(-30°)·(0.35, 0, 0) ≈
+  // (0.003, -0.575, 0)), never on the base block (y >= 0).
+  const Tensor& h = step.history;
+  ASSERT_EQ(h.shape(), (Shape{7, 48, 48, 48}));
+  const std::vector<float> hv = h.to_vector<float>();
+  const int64_t n = 48 * 48 * 48;
+  Vector3d centre = Vector3d::Zero();
+  int count = 0, on_base = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    float sum = 0;
+    for (int c = 0; c < 7; ++c) sum += hv[c * n + i];
+    ASSERT_EQ(sum, 1.0f);
+    if (hv[2 * n + i] != 1.0f) continue;
+    const Vector3d c = Vector3d(-1.5, -1.5, -1.5) +
+                       (Vector3d(i / (48 * 48), (i / 48) % 48, i % 48) + Vector3d::Constant(0.5)) * 0.0625;
+    centre += c, ++count, on_base += c.y() > 0.05;
+  }
+  ASSERT_GT(count, 50);
+  EXPECT_EQ(on_base, 0);
+  EXPECT_LT((centre / count - Vector3d(0.003, -0.575, 0)).norm(), 0.1) << (centre / count).transpose();
+}
+
+TEST(HeuristicPerception, TranslatedDrawerIsPrismatic) {
+  Scene s;
+  s.grid.resolution = 48;
+  const Vector3d direction = Vector3d(0.2, -1, 0.1).normalized();
+  const Eigen::Isometry3d pull(Eigen::Translation3d(0.35 * direction));
+  const std::pair<Vector3f, Vector3f> drawer{{-0.3f, -0.5f, -0.2f}, {0.3f, -0.1f, 0.1f}};
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  s.before = observe({kBase, drawer}, {still, still}, 3, s.grid);
+  s.after = observe({kBase, drawer}, {still, pull}, 4, s.grid);
+  HeuristicPerception heuristic(s.grid);
+  const PerceptionStep step = heuristic.update(models::initial_history(s.before.voxels), s.before, s.after);
+  ASSERT_TRUE(step.has_joint);
+  EXPECT_EQ(step.joint.type, kPrismatic);
+  RecordProperty("axis_error_deg", std::to_string(axis_angle_error_deg(step.joint.axis, direction)));
+  RecordProperty("amount", std::to_string(step.joint.amount));
+  EXPECT_LT(axis_angle_error_deg(step.joint.axis, direction), 2.0);
+  EXPECT_NEAR(step.joint.amount, 0.35, 0.03);
+}
+
+TEST(HeuristicPerception, NothingMovedKeepsTheHistory) {
+  const Scene s = rotated_door(0);
+  HeuristicPerception heuristic(s.grid);
+  const Tensor h0 = models::initial_history(s.before.voxels);
+  const PerceptionStep step = heuristic.update(h0, s.before, s.before);
+  EXPECT_FALSE(step.moved);
+  EXPECT_FALSE(step.has_joint);
+  EXPECT_EQ(step.part_label, -1);
+  EXPECT_EQ(step.history.to_vector<float>(), h0.to_vector<float>());
+}

@@ -1,6 +1,7 @@
 #include "infer/urdf_export.h"
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -106,12 +107,35 @@ Eigen::Vector3d link_origin(const ModelPart& part) {
   return bbox_centre(part.mesh);
 }
 
+// OBJ text: vertices as the shortest decimal that reads back to the same float (std::to_chars), 1-based faces.
+// Paper-preset meshes have ~10^5..10^6 triangles, so this avoids streams and printf.
 std::string obj_text(const TriangleMesh& mesh, const Eigen::Vector3d& origin, const std::string& header) {
-  std::ostringstream out;
-  out << "# " << header << "\n";
-  for (const auto& p : mesh.vertices) out << "v " << vec(p.cast<double>() - origin) << "\n";
-  for (const auto& t : mesh.triangles) out << "f " << t[0] + 1 << " " << t[1] + 1 << " " << t[2] + 1 << "\n";
-  return out.str();
+  std::string out = "# " + header + "\n";
+  out.reserve(out.size() + mesh.vertices.size() * 40 + mesh.triangles.size() * 24);
+  char buf[64];
+  auto append = [&](char* end) { out.append(buf, end); };
+  for (const auto& p : mesh.vertices) {
+    const Eigen::Vector3f local = (p.cast<double>() - origin).cast<float>();
+    char* at = buf;
+    *at++ = 'v';
+    for (int c = 0; c < 3; ++c) {
+      *at++ = ' ';
+      at = std::to_chars(at, buf + sizeof buf, local[c] + 0.0f).ptr;  // + 0: no "-0"
+    }
+    *at++ = '\n';
+    append(at);
+  }
+  for (const auto& t : mesh.triangles) {
+    char* at = buf;
+    *at++ = 'f';
+    for (int c = 0; c < 3; ++c) {
+      *at++ = ' ';
+      at = std::to_chars(at, buf + sizeof buf, t[c] + 1).ptr;
+    }
+    *at++ = '\n';
+    append(at);
+  }
+  return out;
 }
 
 std::string inertial_xml(const MassProperties& m) {

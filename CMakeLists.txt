@@ -70,6 +70,7 @@ function(sfa_library name dir)
   endif()
 endfunction()
 
+add_subdirectory(core)
 add_subdirectory(tensor)
 add_subdirectory(nn)
 add_subdirectory(models)

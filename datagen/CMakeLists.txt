@@ -12,8 +12,8 @@ function(sfa_datagen_library name dir)
   endif()
 endfunction()
 
-sfa_datagen_library(sfa_datagen_objects datagen/objects Eigen3::Eigen ${urdfdom_LIBRARIES} urdfdom::urdfdom_model
-                    tinyobjloader::tinyobjloader)
+sfa_datagen_library(sfa_datagen_objects datagen/objects sfa_core Eigen3::Eigen ${urdfdom_LIBRARIES}
+                    urdfdom::urdfdom_model tinyobjloader::tinyobjloader)
 sfa_datagen_library(sfa_datagen_procedural datagen/procedural sfa_datagen_objects)
 sfa_datagen_library(sfa_datagen_sim datagen/sim sfa_datagen_objects ${BULLET_LIBRARIES})
 sfa_datagen_library(sfa_datagen_render datagen/render sfa_datagen_objects OpenMP::OpenMP_CXX)

@@ -1,24 +1,14 @@
-// Seeded random numbers and PyTorch-style parameter initialisation. The generator is our own (splitmix64 +
-// explicit transforms) so the same seed gives the same weights with any compiler or standard library.
+// PyTorch-style parameter initialisation from the seeded core::Rng (SplitMix64 + explicit transforms), so the
+// same seed gives the same weights with any compiler or standard library.
 #pragma once
 #include <cstdint>
 
+#include "core/random.h"
 #include "tensor/tensor.h"
 
 namespace sfa::nn {
 
-class Rng {
- public:
-  explicit Rng(uint64_t seed = 0) : state_(seed) {}
-  uint64_t next_u64();
-  double uniform();                      // [0, 1), 53 random bits
-  double uniform(double lo, double hi);  // [lo, hi)
-  double normal();                       // Box–Muller
-  int64_t randint(int64_t n);            // [0, n)
-
- private:
-  uint64_t state_;
-};
+using core::Rng;
 
 void uniform_(Tensor& t, double lo, double hi, Rng& rng);  // in place, float tensors
 void normal_(Tensor& t, double mean, double std, Rng& rng);

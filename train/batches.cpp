@@ -92,7 +92,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     throw std::runtime_error(reader.path() + ": volumes read at resolution " + std::to_string(reader.resolution()) +
                              ", the net's grid is " + std::to_string(v));
   auto rng_of = [&](size_t i) {
-    return nn::Rng(derive_seed(cfg.seed, spec.stream, static_cast<uint64_t>(spec.epoch),
+    return nn::Rng(core::combine_seed(cfg.seed, spec.stream, static_cast<uint64_t>(spec.epoch),
                                static_cast<uint64_t>(first_position) + i));
   };
 

@@ -4,8 +4,8 @@
 //    drawn uniformly among the ground-truth no-flow points (the point of least flow when none has zero flow);
 //  * aggregation: H_{t-1}^gt (one-hot, optionally mixed with noise) ⊕ V_{t-1} ⊕ V_t, target H_t^gt;
 //  * joint: V_{t-1} ⊕ V_t and the dense per-voxel targets of the move t-1 -> t (train/losses.h).
-// Sample i of a batch draws its augmentation from nn::Rng(derive_seed(seed, stream, epoch, position)), position =
-// its place in the epoch's order, so a batch depends only on (config, seed, epoch, position).
+// Sample i of a batch draws its augmentation from nn::Rng(core::combine_seed(seed, stream, epoch, position)),
+// position = its place in the epoch's order, so a batch depends only on (config, seed, epoch, position).
 #pragma once
 #include <memory>
 #include <mutex>

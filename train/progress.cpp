@@ -1,23 +1,11 @@
 #include "train/progress.h"
 
-#include <cmath>
+#include <cstdio>
 
 namespace sfa::train {
 
-std::string format_duration(double s) {
-  if (!std::isfinite(s) || s < 0) s = 0;
-  const int64_t t = static_cast<int64_t>(std::lround(s));
-  char buf[32];
-  if (t >= 3600)
-    std::snprintf(buf, sizeof buf, "%lld:%02lld:%02lld", static_cast<long long>(t / 3600),
-                  static_cast<long long>(t / 60 % 60), static_cast<long long>(t % 60));
-  else
-    std::snprintf(buf, sizeof buf, "%02lld:%02lld", static_cast<long long>(t / 60), static_cast<long long>(t % 60));
-  return buf;
-}
-
 ProgressBar::ProgressBar(bool enabled, int64_t total_steps, int64_t first_step)
-    : enabled_(enabled), total_(total_steps), first_(first_step) {
+    : line_(enabled), total_(total_steps), first_(first_step) {
   start_ = last_ = std::chrono::steady_clock::now();
 }
 
@@ -27,7 +15,7 @@ void ProgressBar::update(int64_t epoch, int64_t epochs, int64_t step, double los
   last_ = now;
   const double inst = dt > 0 ? samples / dt : 0;
   rate_ = rate_ == 0 ? inst : 0.8 * rate_ + 0.2 * inst;  // smoothed: one slow step does not swing the ETA
-  if (!enabled_) return;
+  if (!line_.due()) return;
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   const int64_t done = step - first_;
   const double eta = done > 0 ? elapsed / done * (total_ - step) : 0;
@@ -35,17 +23,15 @@ void ProgressBar::update(int64_t epoch, int64_t epochs, int64_t step, double los
   const int filled = total_ > 0 ? static_cast<int>(kWidth * step / total_) : kWidth;
   std::string bar(filled, '#');
   bar.resize(kWidth, '.');
-  std::fprintf(stderr, "\r[%s] epoch %lld/%lld step %lld/%lld loss %.4g %.1f samples/s ETA %s   ", bar.c_str(),
-               static_cast<long long>(epoch + 1), static_cast<long long>(epochs), static_cast<long long>(step),
-               static_cast<long long>(total_), loss, rate_, format_duration(eta).c_str());
-  std::fflush(stderr);
-  drawn_ = true;
+  char text[200];
+  std::snprintf(text, sizeof text, "[%s] epoch %lld/%lld step %lld/%lld loss %.4g %.1f samples/s ETA %s", bar.c_str(),
+                static_cast<long long>(epoch + 1), static_cast<long long>(epochs), static_cast<long long>(step),
+                static_cast<long long>(total_), loss, rate_, core::format_duration(eta).c_str());
+  line_.show(text);
 }
 
 void ProgressBar::message(const std::string& line) {
-  if (!enabled_) return;
-  std::fprintf(stderr, "%s%s\n", drawn_ ? "\n" : "", line.c_str());
-  drawn_ = false;
+  if (line_.enabled()) line_.message(line);
 }
 
 }  // namespace sfa::train

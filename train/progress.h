@@ -1,9 +1,10 @@
-// A one-line progress bar on stderr, redrawn in place: epoch, step, loss, samples/s and ETA.
+// The training progress bar (a core::ProgressLine): epoch, step, loss, samples/s and ETA.
 #pragma once
 #include <chrono>
 #include <cstdint>
-#include <cstdio>
 #include <string>
+
+#include "core/progress.h"
 
 namespace sfa::train {
 
@@ -16,13 +17,10 @@ class ProgressBar {
   double samples_per_second() const { return rate_; }
 
  private:
-  bool enabled_;
+  core::ProgressLine line_;
   int64_t total_, first_;
   std::chrono::steady_clock::time_point start_, last_;
   double rate_ = 0;
-  bool drawn_ = false;
 };
-
-std::string format_duration(double seconds);  // "1:02:03" / "02:03"
 
 }  // namespace sfa::train

@@ -26,21 +26,9 @@ std::vector<SampleRef> list_samples(const datagen::dataset::DatasetReader& reade
   return out;
 }
 
-uint64_t derive_seed(uint64_t seed, uint64_t a, uint64_t b, uint64_t c) {
-  uint64_t x = seed;
-  for (uint64_t v : {a, b, c}) {
-    x ^= v + 0x9E3779B97F4A7C15ull + (x << 6) + (x >> 2);
-    x += 0x9E3779B97F4A7C15ull;
-    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-    x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-    x ^= x >> 31;
-  }
-  return x;
-}
-
 std::vector<SampleRef> epoch_order(const std::vector<SampleRef>& samples, uint64_t seed, int64_t epoch) {
   std::vector<SampleRef> order = samples;
-  nn::Rng rng(derive_seed(seed, kShuffleStream, static_cast<uint64_t>(epoch)));
+  nn::Rng rng(core::combine_seed(seed, kShuffleStream, static_cast<uint64_t>(epoch)));
   for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[rng.randint(static_cast<int64_t>(i))]);
   return order;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/random.h"
 #include "datagen/dataset/reader.h"
 #include "train/train_config.h"
 
@@ -20,10 +21,7 @@ struct SampleRef {
 
 std::vector<SampleRef> list_samples(const datagen::dataset::DatasetReader& reader, Task task, int64_t max_samples);
 
-// splitmix64 of a chain of values: independent streams per (seed, purpose, epoch, index).
-uint64_t derive_seed(uint64_t seed, uint64_t a, uint64_t b = 0, uint64_t c = 0);
-
-// Purposes of the derived streams.
+// Purposes of the streams core::combine_seed(seed, purpose, epoch, index) derives.
 enum StreamId : uint64_t { kShuffleStream = 1, kTrainSampleStream = 2, kValSampleStream = 3, kInitStream = 4 };
 
 // The samples of one epoch, a Fisher–Yates shuffle seeded by (seed, epoch).

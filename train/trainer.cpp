@@ -218,7 +218,7 @@ TrainResult run_training(const TrainOptions& o) {
     if (!dir.empty()) fs::create_directories(dir);
   }
 
-  nn::Rng init_rng(derive_seed(seed, kInitStream));
+  nn::Rng init_rng(core::combine_seed(seed, kInitStream));
   std::unique_ptr<TrainTask> task = make_task(cfg, init_rng);
   NetGroup& nets = task->nets();
   std::unique_ptr<nn::Optimizer> opt = make_optimizer(cfg.optimizer, nets.named_parameters());

@@ -1,15 +1,15 @@
 #include "datagen/episodes/datagen_job.h"
 
 #include <omp.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/progress.h"
+#include "core/text_file.h"
 #include "datagen/dataset/writer.h"
 #include "datagen/episodes/datagen_config.h"
 #include "datagen/episodes/episode.h"
@@ -20,25 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Write-then-rename, so a reader (or a resumed run) never sees half a file.
-void write_text_atomic(const fs::path& p, const std::string& text) {
-  fs::path tmp = p;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  fs::rename(tmp, p);
-}
+using core::read_text;
+using core::write_text_atomic;
 
 dataset::DatasetHeader make_header(const DatagenConfig& c, const std::string& git) {
   dataset::DatasetHeader h;
@@ -52,13 +35,6 @@ dataset::DatasetHeader make_header(const DatagenConfig& c, const std::string& gi
   h.config_yaml = datagen_config_to_yaml(c);
   h.git_revision = git;
   return h;
-}
-
-std::string format_duration(double s) {
-  char buf[32];
-  if (s >= 3600) std::snprintf(buf, sizeof buf, "%dh%02dm", int(s / 3600), int(s / 60) % 60);
-  else std::snprintf(buf, sizeof buf, "%dm%02ds", int(s / 60), int(s) % 60);
-  return buf;
 }
 
 }  // namespace
@@ -100,21 +76,19 @@ DatagenResult run_datagen(const DatagenJob& job) {
   }
 
   const int threads = job.threads > 0 ? job.threads : omp_get_max_threads();
-  const bool tty = isatty(fileno(stderr));
   std::atomic<size_t> done{0}, steps{0};
   const auto start = Clock::now();
-  double last_print = -1.0;
+  core::ProgressLine progress(job.progress);
   const auto print_progress = [&](bool final) {
+    if (!final && (!progress.due() || done.load() == pending.size())) return;
     const double el = std::chrono::duration<double>(Clock::now() - start).count();
-    if (!job.progress || (!final && (el - last_print < (tty ? 0.2 : 5.0) || done.load() == pending.size()))) return;
-    last_print = el;
     const size_t d = done.load();
     const double rate = el > 0 ? steps.load() / el : 0.0;
     const double eta = d ? el / d * (pending.size() - d) : 0.0;
-    std::fprintf(stderr, "%sdatagen: %zu/%zu objects (%zu resumed)  %.1f steps/s  ETA %s%s", tty ? "\r" : "",
-                 result.resumed + d, sources.size(), result.resumed, rate, format_duration(eta).c_str(),
-                 tty && !final ? "   " : "\n");
-    std::fflush(stderr);
+    char line[160];
+    std::snprintf(line, sizeof line, "datagen: %zu/%zu objects (%zu resumed)  %.1f steps/s  ETA %s",
+                  result.resumed + d, sources.size(), result.resumed, rate, core::format_duration(eta).c_str());
+    progress.show(line, final);
   };
 
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
@@ -146,8 +120,7 @@ DatagenResult run_datagen(const DatagenJob& job) {
       }
       if (!error.empty()) {
         const std::string what = s.procedural ? s.category + " seed " + std::to_string(s.object_seed) : s.dir.string();
-        std::fprintf(stderr, "%sdatagen: episode %zu (%s) failed, skipped: %s\n", tty ? "\n" : "", s.index,
-                     what.c_str(), error.c_str());
+        progress.message("datagen: episode " + std::to_string(s.index) + " (" + what + ") failed, skipped: " + error);
         try {
           write_text_atomic(failed_of(s.index), what + ": " + error + "\n");
         } catch (const std::exception&) {

@@ -3,12 +3,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/random.h"
 #include "datagen/episodes/joint_motion.h"
 #include "datagen/episodes/part_labels.h"
 #include "datagen/episodes/surface_history.h"
 #include "datagen/objects/kinematics.h"
 #include "datagen/observe/observation.h"
-#include "datagen/procedural/random.h"
 #include "datagen/render/camera_rig.h"
 #include "datagen/render/depth_noise.h"
 #include "datagen/render/rasterizer.h"
@@ -17,7 +17,7 @@
 namespace sfa::datagen {
 namespace {
 
-using procedural::Rng;
+using Rng = core::Mt19937Rng;  // the generator episodes have always drawn their plans from
 
 // Seed streams of one episode.
 enum Stream : uint64_t { kPlan = 1, kCameras = 2, kNoise = 1000, kSampling = 2000, kFlowAll = 3000 };
@@ -39,16 +39,6 @@ std::vector<int> movable_ancestors(const ArticulatedObject& obj, int link) {
 
 }  // namespace
 
-uint64_t derive_seed(uint64_t seed, uint64_t stream) {
-  auto mix = [](uint64_t z) {
-    z += 0x9E3779B97F4A7C15ull;
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
-  return mix(mix(seed) ^ stream);
-}
-
 std::vector<int> plannable_joints(const ArticulatedObject& obj) {
   std::vector<int> out;
   for (int j : obj.movable_joints())
@@ -61,7 +51,7 @@ EpisodePlan plan_episode(const ArticulatedObject& obj, const EpisodeConfig& conf
   if (movable.empty())
     throw std::invalid_argument("object '" + obj.id + "' (" + obj.dir.string() +
                                 "): no movable joint with a non-empty range, nothing to interact with");
-  Rng rng(derive_seed(seed, kPlan));
+  Rng rng(core::derive_seed(seed, kPlan));
   EpisodePlan plan;
   plan.q0 = rest_state(obj);
   if (config.random_initial_state)
@@ -106,7 +96,7 @@ dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const Epis
     ep.joint_upper.push_back(j.upper);
   }
 
-  const std::vector<Camera> cameras = make_camera_rig(config.cameras, derive_seed(seed, kCameras));
+  const std::vector<Camera> cameras = make_camera_rig(config.cameras, core::derive_seed(seed, kCameras));
   PartLabels labels(obj);
   SurfaceHistory history(obj.links.size(), config.history_leaf);
   std::vector<std::vector<int>> ancestors(obj.links.size());
@@ -120,11 +110,11 @@ dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const Epis
     std::vector<RenderedView> views = render_views(posed_soup(obj, q), cameras, config.raster);
     if (config.depth_noise.enabled())
       for (size_t c = 0; c < views.size(); ++c)
-        add_depth_noise(views[c], config.depth_noise, derive_seed(seed, kNoise + t * views.size() + c));
+        add_depth_noise(views[c], config.depth_noise, core::derive_seed(seed, kNoise + t * views.size() + c));
     Observation obs;
     try {
       obs = make_observation(views, cameras, config.observation,
-                             static_cast<uint32_t>(derive_seed(seed, kSampling + t)));
+                             static_cast<uint32_t>(core::derive_seed(seed, kSampling + t)));
     } catch (const std::exception& e) {
       throw std::runtime_error("object '" + obj.id + "' step " + std::to_string(t) + ": " + e.what());
     }
@@ -161,7 +151,7 @@ dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const Epis
         if (!labels.discovered(j)) candidate[j] = any_undiscovered = true;
       if (!any_undiscovered)
         for (int j : movable) candidate[j] = 1;
-      Rng rng(derive_seed(seed, kFlowAll + t));
+      Rng rng(core::derive_seed(seed, kFlowAll + t));
       std::vector<std::vector<Eigen::Isometry3d>> hypothetical(J);
       for (int j : movable) {
         if (!candidate[j]) continue;

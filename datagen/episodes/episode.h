@@ -36,7 +36,4 @@ EpisodePlan plan_episode(const ArticulatedObject& obj, const EpisodeConfig& conf
 dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const EpisodePlan& plan,
                                         const DatagenConfig& config, uint64_t seed);
 
-// Sub-seed `stream` of `seed` (SplitMix64 of both): independent streams for every random choice.
-uint64_t derive_seed(uint64_t seed, uint64_t stream);
-
 }  // namespace sfa::datagen

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/random.h"
 #include "datagen/episodes/episode.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/procedural/categories.h"
@@ -37,9 +38,9 @@ std::vector<EpisodeSource> plan_episode_sources(const std::string& objects, size
       s.procedural = true;
       s.category = cats[i % cats.size()]->name;
       // Top 2 bits: the split; the rest: a hash of (seed, i). Disjoint across splits by construction.
-      s.object_seed = (stream << 62) | (derive_seed(derive_seed(seed, 0x0B1EC7), i) >> 2);
+      s.object_seed = (stream << 62) | (core::derive_seed(core::derive_seed(seed, 0x0B1EC7), i) >> 2);
       s.split = split;
-      s.episode_seed = derive_seed(derive_seed(seed, 0xE9150DE + stream), i);
+      s.episode_seed = core::derive_seed(core::derive_seed(seed, 0xE9150DE + stream), i);
       out.push_back(s);
     }
     return out;
@@ -65,7 +66,7 @@ std::vector<EpisodeSource> plan_episode_sources(const std::string& objects, size
     s.index = i;
     s.dir = dirs[i % dirs.size()];
     s.split = split;
-    s.episode_seed = derive_seed(derive_seed(seed, 0xE9150DE + stream), i);
+    s.episode_seed = core::derive_seed(core::derive_seed(seed, 0xE9150DE + stream), i);
     out.push_back(s);
   }
   return out;

@@ -13,11 +13,11 @@ struct CarcassMaterials {
   int body = 0, front = 0, handle = 0;
 };
 
-DrawerStyle drawer_style(Rng& rng, const CarcassMaterials& m, double scale) {
+DrawerStyle drawer_style(core::Mt19937Rng& rng, const CarcassMaterials& m, double scale) {
   return {rng.uniform(0.015, 0.025) * scale, rng.uniform(0.008, 0.012) * scale, 0.004 * scale, random_handle_style(rng),
           rng.uniform(0.010, 0.016) * scale, m.front, m.body, m.handle};
 }
-DoorStyle door_style(Rng& rng, const CarcassMaterials& m, double scale, double thickness) {
+DoorStyle door_style(core::Mt19937Rng& rng, const CarcassMaterials& m, double scale, double thickness) {
   return {thickness, 0.003 * scale, random_handle_style(rng), rng.uniform(0.010, 0.016) * scale, m.front, m.handle};
 }
 
@@ -43,7 +43,7 @@ void add_shelf(std::vector<Piece>& out, const Compartment& c, double f, double t
 
 }  // namespace
 
-Blueprint build_storage_furniture(Rng& rng) {
+Blueprint build_storage_furniture(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("StorageFurniture", "furniture_body", "heavy");
   const double W = rng.uniform(0.5, 1.3), D = rng.uniform(0.35, 0.6), H = rng.uniform(0.45, 1.6);
   const double t = rng.uniform(0.015, 0.03);
@@ -120,7 +120,7 @@ Blueprint build_storage_furniture(Rng& rng) {
   return bp;
 }
 
-Blueprint build_refrigerator(Rng& rng) {
+Blueprint build_refrigerator(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Refrigerator", "refrigerator_body", "heavy");
   const double W = rng.uniform(0.55, 0.95), D = rng.uniform(0.55, 0.75), H = rng.uniform(1.2, 1.9);
   const double t = rng.uniform(0.03, 0.05), feet = rng.uniform(0.02, 0.05);
@@ -192,7 +192,7 @@ Blueprint build_refrigerator(Rng& rng) {
   return bp;
 }
 
-Blueprint build_safe(Rng& rng) {
+Blueprint build_safe(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Safe", "safe_body", "heavy");
   const double W = rng.uniform(0.35, 0.6), D = rng.uniform(0.35, 0.55), H = rng.uniform(0.35, 0.7);
   const double t = rng.uniform(0.035, 0.06);
@@ -234,7 +234,7 @@ Blueprint build_safe(Rng& rng) {
   return bp;
 }
 
-Blueprint build_microwave(Rng& rng) {
+Blueprint build_microwave(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Microwave", "microwave_body", "heavy");
   const double W = rng.uniform(0.42, 0.62), D = rng.uniform(0.3, 0.42), H = rng.uniform(0.24, 0.36);
   const double t = rng.uniform(0.01, 0.02), feet = 0.01;
@@ -269,7 +269,7 @@ Blueprint build_microwave(Rng& rng) {
   return bp;
 }
 
-Blueprint build_dishwasher(Rng& rng) {
+Blueprint build_dishwasher(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Dishwasher", "dishwasher_body", "heavy");
   const bool countertop = rng.chance(0.2);
   const double W = countertop ? rng.uniform(0.42, 0.55) : rng.uniform(0.45, 0.6);

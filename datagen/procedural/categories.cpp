@@ -73,7 +73,7 @@ std::vector<const CategoryInfo*> categories_of_split(const std::string& split) {
 
 Blueprint generate_blueprint(const std::string& category, uint64_t seed) {
   const CategoryInfo& info = find_category(category);
-  Rng rng(object_engine_seed(info.name, seed));
+  core::Mt19937Rng rng(core::named_seed(info.name, seed));
   // Some random proportions cannot move a part visibly inside the grid box (a lid as long as a tall can is high):
   // such draws are rejected and the builder draws again from the same stream, so the result stays deterministic.
   constexpr int kMaxDraws = 50;

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "datagen/procedural/blueprint.h"
-#include "datagen/procedural/random.h"
+#include "core/random.h"
 
 namespace sfa::datagen::procedural {
 
@@ -24,7 +24,7 @@ struct CategoryInfo {
   std::vector<PartKind> parts;   // every movable part this category can have
   int min_parts, max_parts;      // movable parts per object
   std::string structure;         // one line for `sfa objects categories`
-  Blueprint (*build)(Rng&);
+  Blueprint (*build)(core::Mt19937Rng&);
 };
 
 const std::vector<CategoryInfo>& categories();

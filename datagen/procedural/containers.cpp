@@ -34,7 +34,7 @@ BlueprintLink lifting_lid(std::vector<Piece> pieces, const Vec3& at, double trav
 
 }  // namespace
 
-Blueprint build_box(Rng& rng) {
+Blueprint build_box(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Box", "box_body", "free");
   // The lid is hinged along the longer side (y), so it swings through the shorter depth D.
   const double side_a = rng.uniform(0.2, 0.6), side_b = rng.uniform(0.2, 0.5), H = rng.uniform(0.12, 0.4);
@@ -93,7 +93,7 @@ Blueprint build_box(Rng& rng) {
   return bp;
 }
 
-Blueprint build_trash_can(Rng& rng) {
+Blueprint build_trash_can(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("TrashCan", "trashcan_body", "heavy");
   const bool round = rng.chance(0.45), pedal = rng.chance(0.5);
   const double W = rng.uniform(0.25, 0.45), D = round ? W : rng.uniform(0.22, 0.4), H = rng.uniform(0.35, 0.75);
@@ -158,7 +158,7 @@ Blueprint build_trash_can(Rng& rng) {
   return bp;
 }
 
-Blueprint build_kitchen_pot(Rng& rng) {
+Blueprint build_kitchen_pot(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("KitchenPot", "pot_body", "free");
   const double R = rng.uniform(0.08, 0.16), H = R * rng.uniform(0.8, 1.6), t = rng.uniform(0.004, 0.008);
   const int metal = bp.add_material("metal", random_color(rng, rng.chance(0.7) ? Palette::Metal : Palette::Painted));
@@ -187,7 +187,7 @@ Blueprint build_kitchen_pot(Rng& rng) {
   return bp;
 }
 
-Blueprint build_kettle(Rng& rng) {
+Blueprint build_kettle(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Kettle", "kettle_body", "free");
   const double R = rng.uniform(0.07, 0.11), H = R * rng.uniform(1.4, 2.2), t = 0.004;
   const int body_m = bp.add_material("body", random_color(rng, rng.pick(std::vector<Palette>{Palette::Metal, Palette::Plastic, Palette::Painted})));

@@ -47,7 +47,7 @@ std::vector<Piece> pivot_tool_piece(const PivotToolShape& s, double side, double
   return out;
 }
 
-Blueprint pivot_tool(Rng& rng, const std::string& category, const PivotToolShape& s, double open_angle) {
+Blueprint pivot_tool(core::Mt19937Rng& rng, const std::string& category, const PivotToolShape& s, double open_angle) {
   Blueprint bp = new_blueprint(category, category == "Scissors" ? "blade" : "leg", "free");
   const int blade_m = bp.add_material("steel", random_color(rng, Palette::Metal));
   const int grip_m = bp.add_material("grip", random_color(rng, Palette::Plastic));
@@ -69,7 +69,7 @@ Blueprint pivot_tool(Rng& rng, const std::string& category, const PivotToolShape
 
 }  // namespace
 
-Blueprint build_scissors(Rng& rng) {
+Blueprint build_scissors(core::Mt19937Rng& rng) {
   PivotToolShape s;
   s.length = rng.uniform(0.12, 0.22);
   s.blade_len = s.length * rng.uniform(0.45, 0.58);
@@ -80,7 +80,7 @@ Blueprint build_scissors(Rng& rng) {
   return pivot_tool(rng, "Scissors", s, rng.uniform(0.5, 0.9));
 }
 
-Blueprint build_pliers(Rng& rng) {
+Blueprint build_pliers(core::Mt19937Rng& rng) {
   PivotToolShape s;
   s.length = rng.uniform(0.14, 0.25);
   s.blade_len = s.length * rng.uniform(0.22, 0.32);
@@ -91,7 +91,7 @@ Blueprint build_pliers(Rng& rng) {
   return pivot_tool(rng, "Pliers", s, rng.uniform(0.35, 0.55));
 }
 
-Blueprint build_knife(Rng& rng) {
+Blueprint build_knife(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Knife", "knife_body", "free");
   const double Lh = rng.uniform(0.08, 0.13), wh = Lh * rng.uniform(0.18, 0.25);
   const double ts = Lh * rng.uniform(0.025, 0.04), tb = Lh * rng.uniform(0.012, 0.02), g = 0.15 * tb;

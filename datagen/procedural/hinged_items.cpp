@@ -9,7 +9,7 @@
 
 namespace sfa::datagen::procedural {
 
-Blueprint build_laptop(Rng& rng) {
+Blueprint build_laptop(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Laptop", "laptop_base", "free");
   const double W = rng.uniform(0.28, 0.4), D = W * rng.uniform(0.6, 0.7);
   const double hb = rng.uniform(0.012, 0.025), hs = rng.uniform(0.005, 0.01), gap = 0.002, panel = 0.001;
@@ -35,7 +35,7 @@ Blueprint build_laptop(Rng& rng) {
   return bp;
 }
 
-Blueprint build_eyeglasses(Rng& rng) {
+Blueprint build_eyeglasses(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Eyeglasses", "frame", "free");
   // Worn orientation: lenses in the YZ plane facing +X, temples reaching back along -X (rest state: open).
   const double W = rng.uniform(0.12, 0.15), hr = W * rng.uniform(0.28, 0.38), bridge = W * rng.uniform(0.1, 0.15);
@@ -76,7 +76,7 @@ Blueprint build_eyeglasses(Rng& rng) {
   return bp;
 }
 
-Blueprint build_lighter(Rng& rng) {
+Blueprint build_lighter(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Lighter", "lighter_body", "free");
   // Flip-top lighter: hollow case (W along x, depth D along y), an insert inside, a hollow cap hinged on the case's
   // back (-y) top edge. Hinged there the cap swings through a radius of about its height, so it opens wide inside
@@ -100,7 +100,7 @@ Blueprint build_lighter(Rng& rng) {
   return bp;
 }
 
-Blueprint build_folding_chair(Rng& rng) {
+Blueprint build_folding_chair(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("FoldingChair", "chair_frame", "heavy");
   const double W = rng.uniform(0.4, 0.5), Ds = rng.uniform(0.35, 0.45), hs = rng.uniform(0.42, 0.48);
   const double hb = rng.uniform(0.78, 0.92), lw = rng.uniform(0.02, 0.03), ts = rng.uniform(0.015, 0.025);

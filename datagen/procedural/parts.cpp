@@ -4,7 +4,7 @@
 
 namespace sfa::datagen::procedural {
 
-Vec3 random_color(Rng& rng, Palette palette) {
+Vec3 random_color(core::Mt19937Rng& rng, Palette palette) {
   auto jitter = [&](Vec3 c, double a) {
     for (int i = 0; i < 3; ++i) c[i] += rng.uniform(-a, a);
     return c.cwiseMax(0.0).cwiseMin(1.0);
@@ -38,7 +38,7 @@ Vec3 random_color(Rng& rng, Palette palette) {
   return Vec3::Constant(0.5);
 }
 
-HandleStyle random_handle_style(Rng& rng) {
+HandleStyle random_handle_style(core::Mt19937Rng& rng) {
   const double u = rng.uniform();
   return u < 0.5 ? HandleStyle::Bar : u < 0.8 ? HandleStyle::Knob : HandleStyle::Lip;
 }
@@ -68,7 +68,7 @@ void add_handle(std::vector<Piece>& out, HandleStyle style, const Vec3& at, cons
   }
 }
 
-BlueprintLink make_drawer(Rng& rng, const Compartment& c, const DrawerStyle& s, double travel_fraction) {
+BlueprintLink make_drawer(core::Mt19937Rng& rng, const Compartment& c, const DrawerStyle& s, double travel_fraction) {
   BlueprintLink d;
   d.semantic = "drawer";
   // Overlay front: covers the opening and half the surrounding walls, leaving a gap to the neighbours.

@@ -5,17 +5,17 @@
 #include <string>
 
 #include "datagen/procedural/blueprint.h"
-#include "datagen/procedural/random.h"
+#include "core/random.h"
 
 namespace sfa::datagen::procedural {
 
 // --- colours -----------------------------------------------------------------------------------------------
 enum class Palette { Wood, Painted, Appliance, Metal, DarkMetal, Plastic, Glass, Black };
-Vec3 random_color(Rng& rng, Palette palette);
+Vec3 random_color(core::Mt19937Rng& rng, Palette palette);
 
 // --- handles -------------------------------------------------------------------------------------------------
 enum class HandleStyle { Bar, Knob, Lip };
-HandleStyle random_handle_style(Rng& rng);
+HandleStyle random_handle_style(core::Mt19937Rng& rng);
 // A handle on a surface: `at` on the surface, `normal` its outward unit normal, `along` the handle's long
 // direction, `length` the bar length, `thickness` the bar cross-section (a knob is a prism of ~1.5x that radius).
 void add_handle(std::vector<Piece>& out, HandleStyle style, const Vec3& at, const Vec3& normal, const Vec3& along,
@@ -37,7 +37,7 @@ struct DrawerStyle {
 };
 // A drawer: overlay front panel + open-topped box behind it that fits the compartment with `clearance`; it slides
 // along +X by up to `travel_fraction` of the box depth (the rest stays in the carcass).
-BlueprintLink make_drawer(Rng& rng, const Compartment& c, const DrawerStyle& s, double travel_fraction);
+BlueprintLink make_drawer(core::Mt19937Rng& rng, const Compartment& c, const DrawerStyle& s, double travel_fraction);
 
 struct DoorStyle {
   double thickness, gap;

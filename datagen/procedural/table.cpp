@@ -7,7 +7,7 @@
 
 namespace sfa::datagen::procedural {
 
-Blueprint build_table(Rng& rng) {
+Blueprint build_table(core::Mt19937Rng& rng) {
   Blueprint bp = new_blueprint("Table", "table_body", "heavy");
   const double W = rng.uniform(0.8, 1.6), D = rng.uniform(0.5, 0.9), H = rng.uniform(0.6, 0.8);
   const double top_t = rng.uniform(0.025, 0.05), leg = rng.uniform(0.04, 0.07), inset = rng.uniform(0.0, 0.04);

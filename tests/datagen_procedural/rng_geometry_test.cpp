@@ -1,11 +1,10 @@
-// Unit tests of the generator's building blocks: portable random numbers and convex pieces.
+// Unit tests of the generator's building blocks: convex pieces (its random numbers: tests/core/test_random.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "datagen/procedural/fit.h"
 #include "datagen/procedural/geometry.h"
-#include "datagen/procedural/random.h"
 
 namespace sfa::datagen::procedural {
 namespace {
@@ -21,48 +20,6 @@ double total_volume(const std::vector<Piece>& pieces) {
   double v = 0;
   for (const Piece& p : pieces) v += signed_volume(p);
   return v;
-}
-
-TEST(ProceduralRng, RawBitsAreTheStandardMt19937_64Sequence) {
-  // The C++ standard fixes the 10000th output of a default-seeded mt19937_64: 9981545732273789042.
-  Rng rng(5489);
-  uint64_t x = 0;
-  for (int i = 0; i < 10000; ++i) x = rng.bits();
-  EXPECT_EQ(x, 9981545732273789042ull);
-}
-
-TEST(ProceduralRng, UniformUsesTheTop53Bits) {
-  Rng rng(5489);
-  // First output of default-seeded mt19937_64 is 14514284786278117030.
-  EXPECT_EQ(rng.uniform(), (double)(14514284786278117030ull >> 11) / 9007199254740992.0);
-  Rng a(7), b(7);
-  for (int i = 0; i < 100; ++i) {
-    const double u = a.uniform(2.0, 3.0);
-    EXPECT_EQ(u, b.uniform(2.0, 3.0));
-    EXPECT_GE(u, 2.0);
-    EXPECT_LT(u, 3.0);
-  }
-}
-
-TEST(ProceduralRng, UniformIntCoversTheInclusiveRangeEvenly) {
-  Rng rng(11);
-  int counts[3] = {0, 0, 0};
-  const int n = 30000;
-  for (int i = 0; i < n; ++i) {
-    const int k = rng.uniform_int(4, 6);
-    ASSERT_GE(k, 4);
-    ASSERT_LE(k, 6);
-    ++counts[k - 4];
-  }
-  for (int c : counts) EXPECT_NEAR(c, n / 3.0, 0.03 * n / 3.0);  // ~9 standard deviations
-  EXPECT_EQ(rng.uniform_int(5, 5), 5);
-  EXPECT_THROW(rng.uniform_int(3, 2), std::invalid_argument);
-}
-
-TEST(ProceduralRng, EngineSeedDependsOnCategoryAndSeed) {
-  EXPECT_EQ(object_engine_seed("Safe", 3), object_engine_seed("Safe", 3));
-  EXPECT_NE(object_engine_seed("Safe", 3), object_engine_seed("Safe", 4));
-  EXPECT_NE(object_engine_seed("Safe", 3), object_engine_seed("Microwave", 3));
 }
 
 TEST(ProceduralGeometry, BoxIsClosedOutwardAndHasItsVolume) {

@@ -58,6 +58,10 @@ endif()
 
 include_directories(${CMAKE_SOURCE_DIR})
 
+# The layering of SPEC §1 (which folder may include which), checked on every build: sfa_core depends on it.
+add_custom_target(check_layering COMMAND ${CMAKE_COMMAND} -DSFA_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake VERBATIM)
+
 # sfa_library(NAME DIR [DEPS ...]): every .cpp under DIR (but not tests) becomes library NAME.
 function(sfa_library name dir)
   file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cpp)

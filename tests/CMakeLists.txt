@@ -10,6 +10,10 @@ target_compile_definitions(sfa_testing PUBLIC SFA_TEST_DATA="${CMAKE_CURRENT_SOU
                            SFA_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
                            SFA_BINARY="$<TARGET_FILE:sfa>")
 
+# The include layering (SPEC §1) as a test too, so `ctest` reports a violation by name.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSFA_SOURCE_DIR=${CMAKE_SOURCE_DIR}
+         -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake)
+
 file(GLOB suite_dirs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(dir ${suite_dirs})
   get_filename_component(folder ${dir} NAME)

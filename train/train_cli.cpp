@@ -3,6 +3,7 @@
 
 #include <cstdio>
 
+#include "train/train_cli.h"
 #include "train/trainer.h"
 
 namespace sfa {

@@ -2,7 +2,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
-#include "app/commands.h"
+#include "datagen/cli/commands.h"
 #include "datagen/cli/whole_number_range.h"
 #include "datagen/episodes/datagen_job.h"
 

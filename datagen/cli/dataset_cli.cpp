@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/commands.h"
+#include "datagen/cli/commands.h"
 #include "datagen/dataset/inspect.h"
 
 namespace sfa {

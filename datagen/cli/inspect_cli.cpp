@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <string>
 
-#include "app/commands.h"
+#include "datagen/cli/commands.h"
 #include "datagen/cli/whole_number_range.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/observe/inspect_image.h"

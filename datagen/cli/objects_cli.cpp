@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/commands.h"
+#include "datagen/cli/commands.h"
 #include "datagen/cli/whole_number_range.h"
 #include "datagen/procedural/categories.h"
 #include "datagen/procedural/writer.h"

@@ -127,7 +127,7 @@ void draw_cloud(RgbImage& tile, const datagen::Camera& camera, const ResultPanel
   const size_t n = step.labels.size();
   std::vector<float> depth(static_cast<size_t>(tile.width) * tile.height, std::numeric_limits<float>::infinity());
   const Eigen::Vector3f eye = camera.position().cast<float>();
-  const float radius = std::max(1.5f, tile.width / 220.0f);
+  const float radius = std::max(2.0f, tile.width / 150.0f);  // ~2000 points close into a surface
   const int r = static_cast<int>(std::ceil(radius));
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Map<const Eigen::Vector3f> xyz(step.points.data() + 9 * i), normal(step.points.data() + 9 * i + 3);
@@ -269,8 +269,10 @@ void draw_panel_frame(RgbImage& img, const ResultLayout& layout, int p, const st
   const Eigen::Vector2i o = layout.panel_origin(p);
   for (int v = 0; v < layout.panel_height(); ++v)
     for (int u = 0; u < layout.panel_width(); ++u) put(img, o.x() + u, o.y() + v, kWhite);
-  const float scale = 2.0f;
-  text(img, o.x() + 8, o.y() + 7, fit(title, layout.panel_width() - 16, scale), scale, kText);
+  // Large type; a title that does not fit gets smaller type, and is clipped only if it still does not fit.
+  const int room = layout.panel_width() - 16;
+  const float scale = fit(title, room, 2.0f) == title ? 2.0f : 1.5f;
+  text(img, o.x() + 8, o.y() + (scale == 2.0f ? 7 : 10), fit(title, room, scale), scale, kText);
 }
 
 }  // namespace
@@ -316,8 +318,7 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
   }
 
   const int p = static_cast<int>(steps.size());
-  draw_panel_frame(img, layout, p, "model: " + std::to_string(model.parts.size()) + " parts" +
-                                       (model.object_id.empty() ? "" : " (" + model.object_id + ")"));
+  draw_panel_frame(img, layout, p, model.object_id.empty() ? "model" : "model: " + model.object_id);
   RgbImage tile(layout.panel_size, layout.panel_size, kWhite);
   draw_unit_cube(tile, camera);
   draw_model(tile, camera, model);
@@ -325,8 +326,11 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
   img.paste(tile, o.x(), o.y() + layout.title_height);
   std::vector<LegendEntry> legend;
   for (const ModelPart& part : model.parts) legend.push_back({LegendEntry::Swatch, part_color(part.label), part.name});
-  legend.push_back({LegendEntry::Line, kRevoluteAxis, "revolute"});
-  legend.push_back({LegendEntry::Line, kPrismaticAxis, "prismatic"});
+  for (const int type : {kRevolute, kPrismatic})
+    if (std::any_of(model.parts.begin(), model.parts.end(),
+                    [&](const ModelPart& part) { return part.has_joint && part.joint.type == type; }))
+      legend.push_back({LegendEntry::Line, type == kRevolute ? kRevoluteAxis : kPrismaticAxis,
+                        type == kRevolute ? "revolute" : "prismatic"});
   draw_legend(img, o.x(), o.y() + layout.title_height + layout.panel_size, layout.panel_width(), legend);
   return img;
 }

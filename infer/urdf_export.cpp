@@ -4,13 +4,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "core/text_file.h"
 #include "infer/mesh_properties.h"
 #include "infer/part_color.h"
 
@@ -40,20 +40,6 @@ std::string xml_escape(const std::string& s) {
     }
   }
   return out;
-}
-
-// The text goes to `path` through a temp file beside it and a rename, so a reader never sees half a file.
-void write_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path.string() + ": cannot rename the temp file into place: " + ec.message());
 }
 
 [[noreturn]] void bad_part(const ModelPart& part, const std::string& what) {
@@ -176,7 +162,7 @@ void write_urdf(const ArticulatedModel& model, const fs::path& out_dir, const Ur
                 << "' has an empty mesh; its link has no geometry\n";
     } else {
       const std::string file = "meshes/" + part.name + ".obj";
-      write_atomically(out_dir / file, obj_text(part.mesh, origin, "sfa part '" + part.name + "' of '" +
+      core::write_text_atomic(out_dir / file, obj_text(part.mesh, origin, "sfa part '" + part.name + "' of '" +
                                                                        model.object_id + "', link frame"));
       const Eigen::Vector3f c = part_color(part.label);
       const std::string geometry = "      <origin xyz=\"0 0 0\" rpy=\"0 0 0\"/>\n      <geometry><mesh filename=\"" +
@@ -205,7 +191,7 @@ void write_urdf(const ArticulatedModel& model, const fs::path& out_dir, const Ur
     urdf << "  </joint>\n";
   }
   urdf << "</robot>\n";
-  write_atomically(out_dir / "model.urdf", urdf.str());
+  core::write_text_atomic(out_dir / "model.urdf", urdf.str());
 }
 
 }  // namespace sfa::infer

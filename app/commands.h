@@ -3,6 +3,7 @@
 // std::exception on bad input: main prints "sfa: error: <message>" and exits non-zero.
 #pragma once
 #include "datagen/cli/commands.h"
+#include "infer/commands.h"
 #include "train/train_cli.h"
 
 namespace CLI { class App; }

@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
   sfa::add_datagen_command(app);
   sfa::add_dataset_command(app);
   sfa::add_train_command(app);
+  sfa::add_infer_command(app);
+  sfa::add_demo_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

@@ -29,6 +29,8 @@ struct PartJoint {
   // Range of the joint coordinate observed over the episode relative to the final state (lower <= 0 <= upper),
   // in rad (revolute) or normalised units (prismatic), before any export margin.
   double observed_lower = 0.0, observed_upper = 0.0;
+  // Signed joint motion from the first observed state to the final one (along / about `axis`).
+  double motion = 0;
   int num_estimates = 0;  // step estimates fused into this joint
 };
 

@@ -9,7 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "datagen/episodes/datagen_config.h"
+#include "datagen/objects/articulated_object.h"
+#include "datagen/sim/sim_config.h"
 #include "infer/articulated_model.h"
+#include "infer/pipeline.h"
 
 namespace sfa::infer {
 
@@ -52,7 +56,41 @@ struct EpisodeResult {
   std::vector<int32_t> truth_labels;      // [v^3] GT part id of every voxel seen during the episode (0 free)
   int resolution = 0;                     // v
   std::vector<GroundTruthPart> truth_parts;  // [0] is the base
+  // Per step t = 0..T (0 = before any action): argmax of H_t and the GT part ids of everything seen up to t,
+  // for the "IoU w.r.t. steps" curve.
+  std::vector<std::vector<int32_t>> step_predicted_labels, step_truth_labels;
+  std::vector<std::vector<float>> step_points;  // P_t [n * 9] for t = 0..T (result.png)
+  double seconds_model = 0;   // building the model: joint fusion + mesh extraction
   double seconds_total = 0;
 };
+
+enum class ActionPolicy { Learned, Oracle, Random };
+const char* policy_name(ActionPolicy p);          // "learned", "gt", "random"
+ActionPolicy parse_policy(const std::string& name);  // throws std::invalid_argument on an unknown name
+
+struct EpisodeOptions {
+  int steps = 5;                          // T (paper: 5)
+  ActionPolicy policy = ActionPolicy::Learned;
+  bool random_initial_state = false;      // closed (rest state), or uniform inside the limits (seeded)
+  PipelineConfig pipeline;                // policy / perception / observation / mesh settings
+  datagen::CameraRigConfig cameras;       // the K RGB-D cameras, fixed for the episode (jitter seeded)
+  datagen::RasterConfig raster;
+  datagen::DepthNoiseConfig depth_noise;
+  float history_leaf = 0.02f;             // ground-truth surface history (datagen's H_t^gt bookkeeping)
+  datagen::SimConfig sim;                 // push force / duration, hold, damping, "moved" thresholds
+  uint64_t seed = 0;
+  bool quiet = true;                      // false: one progress line per step on stderr
+};
+
+// The camera / observation settings of a datagen config (the nets were trained on observations made so).
+void apply_datagen_config(const datagen::DatagenConfig& config, EpisodeOptions& options);
+
+// Runs one episode: the object is loaded into Bullet at its initial state and observed (P_0, V_0, H_0); each step
+// asks the policy for an action, executes it physically (hold constraint at the hold point, push force at the
+// push point), observes, and updates the Pipeline; at the end the model is built and the ground truth recorded.
+// `perception` null = the learned one. Throws on an object the simulator cannot take, an empty observation, or
+// an observation grid that differs from the nets'.
+EpisodeResult run_episode(const datagen::ArticulatedObject& object, const InferenceNets& nets,
+                          const EpisodeOptions& options, std::unique_ptr<Perception> perception = nullptr);
 
 }  // namespace sfa::infer

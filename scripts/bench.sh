@@ -8,6 +8,7 @@
 #   scripts/bench.sh train     training step (fwd+bwd+AdamW) samples/s per net, cpu-small vs PyTorch, and paper
 #   scripts/bench.sh sparse    sparse 3x3x3 conv vs sfa dense vs PyTorch dense on real V_t (48^3, 96^3), and the
 #                              paper-preset training step of each volume net, backend sparse vs dense
+#   scripts/bench.sh infer     seconds per interaction step of the learned loop, cpu-small and paper presets
 #   scripts/bench.sh all       every benchmark below
 # Builds build/bench/* first (Release, -O3 -march=native). Threads: SFA_THREADS (default 2).
 set -euo pipefail
@@ -142,6 +143,15 @@ run_sparse() {
   done
 }
 
+# The learned interaction-perception loop (bench/bench_infer.cpp) on a procedural cabinet, cpu-small and paper
+# presets (random weights): seconds per step against the goal (2 s cpu-small, 10 s paper), mesh time, peak memory
+# and the share of each stage.
+run_infer() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build}
+  cmake --build "$bdir" -j 2 --target bench_infer >/dev/null
+  "$bdir"/bench/bench_infer --steps 3 --threads "$THREADS"
+}
+
 case "${1:-}" in
   gemm) run_gemm ;;
   pt) run_pt ;;
@@ -150,6 +160,7 @@ case "${1:-}" in
   sparse) run_sparse ;;
   observe) run_observe ;;
   datagen) run_datagen ;;
-  all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen; run_train ;;
-  *) sed -n '2,11p' "$0"; exit 2 ;;
+  infer) run_infer ;;
+  all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen; run_train; run_sparse; run_infer ;;
+  *) sed -n '2,14p' "$0"; exit 2 ;;
 esac

@@ -1,0 +1,89 @@
+#include "infer/action_policy.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "models/point_input.h"
+#include "tensor/autograd.h"
+#include "tensor/ops.h"
+
+namespace sfa::infer {
+namespace {
+
+Eigen::Vector3f point_of(const Frame& f, int i) {
+  const float* p = f.points.data<float>() + 9 * static_cast<int64_t>(i);
+  return {p[0], p[1], p[2]};
+}
+
+Eigen::Vector3f random_direction(nn::Rng& rng) {
+  for (;;) {  // rejection sampling in the unit ball: uniform directions, portable
+    const Eigen::Vector3f d(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    const float n = d.norm();
+    if (n > 1e-3f && n <= 1.0f) return d / n;
+  }
+}
+
+void check_frame(const Frame& f) {
+  if (!f.points.defined() || f.points.dim() != 2 || f.points.size(1) != 9 || f.points.size(0) < 2)
+    throw std::invalid_argument("action: the observation needs at least 2 points of 9 channels, got " +
+                                (f.points.defined() ? f.points.str() : std::string("none")));
+}
+
+}  // namespace
+
+Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
+                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng) {
+  check_frame(frame);
+  NoGrad no_grad;
+  const models::VoxelGrid& grid = hold.config().grid;
+  const int64_t n = frame.points.size(0);
+  Tensor at_points = models::sample_history(history, frame.points, grid);
+  if (config.zero_history) at_points = Tensor::zeros(at_points.shape());
+
+  const std::vector<float> logits = hold.forward(models::make_hold_input(frame.points, at_points)).to_vector<float>();
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
+  // Highest scores first; equal scores by index, so the draw is reproducible.
+  std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                    [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
+  Action a;
+  a.hold_index = order[rng.randint(k)];
+  a.hold_point = point_of(frame, a.hold_index);
+  a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[a.hold_index])));
+
+  const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
+  const std::vector<float> flow = push.forward(models::make_push_input(frame.points, at_points, h)).to_vector<float>();
+  double best = -1;
+  for (int64_t i = 0; i < n; ++i) {
+    if (i == a.hold_index) continue;
+    const double m = std::sqrt(double(flow[3 * i]) * flow[3 * i] + double(flow[3 * i + 1]) * flow[3 * i + 1] +
+                               double(flow[3 * i + 2]) * flow[3 * i + 2]);
+    if (m > best) {
+      best = m;
+      a.push_index = static_cast<int>(i);
+    }
+  }
+  a.push_point = point_of(frame, a.push_index);
+  a.push_score = best;
+  const Eigen::Vector3f d(flow[3 * a.push_index], flow[3 * a.push_index + 1], flow[3 * a.push_index + 2]);
+  a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
+  return a;
+}
+
+Action random_action(const Frame& frame, nn::Rng& rng) {
+  check_frame(frame);
+  const int64_t n = frame.points.size(0);
+  Action a;
+  a.hold_index = static_cast<int>(rng.randint(n));
+  a.push_index = static_cast<int>(rng.randint(n - 1));
+  if (a.push_index >= a.hold_index) ++a.push_index;
+  a.hold_point = point_of(frame, a.hold_index);
+  a.push_point = point_of(frame, a.push_index);
+  a.push_direction = random_direction(rng);
+  return a;
+}
+
+}  // namespace sfa::infer

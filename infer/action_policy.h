@@ -1,0 +1,33 @@
+// Choosing an action from an observation (paper §III-A, SPEC §4 "At inference"):
+//  * learned: hold = a uniform draw among the top_k points of the hold score sigmoid(HoldNet(P_t ⊕ H_t(p)));
+//    push = the point of largest predicted flow ‖PushNet(hold input ⊕ |p − hold|)‖, direction = that flow's;
+//  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
+// The oracle (GT-Act) needs the simulator's ground truth and lives in the simulated driver (infer/episode.cpp).
+#pragma once
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "infer/perception.h"
+#include "models/action_nets.h"
+#include "nn/init.h"
+
+namespace sfa::infer {
+
+struct Action {
+  int hold_index = -1, push_index = -1;  // rows of P_t (-1 when the point is not one of P_t's)
+  Eigen::Vector3f hold_point = Eigen::Vector3f::Zero();
+  Eigen::Vector3f push_point = Eigen::Vector3f::Zero();
+  Eigen::Vector3f push_direction = Eigen::Vector3f::UnitX();  // unit
+  double hold_score = 0, push_score = 0;  // sigmoid of the hold logit, flow magnitude (learned only)
+};
+
+struct LearnedPolicyConfig {
+  int top_k = 100;            // paper: uniform among the 100 best hold scores
+  bool zero_history = false;  // the NoHistory ablation: H_t at the points zeroed
+};
+
+Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
+                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng);
+Action random_action(const Frame& frame, nn::Rng& rng);
+
+}  // namespace sfa::infer

@@ -1,0 +1,9 @@
+// The `sfa` subcommands infer/ owns; app/main.cpp adds them. A command does its work in its callback and throws
+// std::exception on bad input: main prints the message and exits non-zero.
+#pragma once
+namespace CLI { class App; }
+
+namespace sfa {
+void add_infer_command(CLI::App& app);  // infer_cli.cpp: the interaction-perception loop -> URDF
+void add_demo_command(CLI::App& app);   // demo_cli.cpp: an unseen procedural object -> URDF with the shipped weights
+}  // namespace sfa

@@ -1,0 +1,114 @@
+#include "infer/learned_perception.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "infer/articulated_model.h"
+#include "infer/motion_amount.h"
+#include "models/joint_geometry.h"
+#include "models/voxel_volume.h"
+#include "tensor/autograd.h"
+#include "tensor/ops.h"
+
+namespace sfa::infer {
+
+OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels) {
+  if (voxels_prev.shape() != voxels.shape() || voxels.dim() != 4 || voxels.size(0) != 7)
+    throw std::invalid_argument("occupancy_change: expected two [7, v, v, v] volumes, got " + voxels_prev.str() +
+                                " and " + voxels.str());
+  const int64_t vol = voxels.numel() / 7;
+  const float* a = voxels_prev.data<float>();
+  const float* b = voxels.data<float>();
+  OccupancyChange c;
+  c.appeared.assign(vol, 0);
+  for (int64_t x = 0; x < vol; ++x) {
+    const bool was = a[x] > 0, is = b[x] > 0;
+    c.union_count += was || is;
+    if (is && !was) {
+      c.appeared[x] = 1;
+      ++c.appeared_count;
+    }
+    c.vacated_count += was && !is;
+  }
+  return c;
+}
+
+LearnedPerception::LearnedPerception(std::shared_ptr<models::AggregationNet> aggregation,
+                                     std::shared_ptr<models::JointNet> joint, const LearnedPerceptionConfig& config)
+    : aggregation_(std::move(aggregation)), joint_(std::move(joint)), config_(config) {
+  if (!aggregation_ || !joint_) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
+}
+
+PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
+  NoGrad no_grad;
+  const models::VoxelGrid& grid = aggregation_->config().grid;
+  const int64_t v = grid.resolution, vol = v * v * v;
+  PerceptionStep step;
+  const Tensor h_in = config_.zero_history ? Tensor::zeros(history_prev.shape()) : history_prev;
+  const Tensor logits = aggregation_->forward(unsqueeze(models::make_aggregation_input(h_in, prev.voxels, cur.voxels), 0));
+  step.history = squeeze(softmax(logits, 1), 0).clone();
+
+  const OccupancyChange change = occupancy_change(prev.voxels, cur.voxels);
+  step.moved = change.changed_fraction() >= config_.min_changed_fraction;
+  if (!step.moved) return step;
+
+  const Tensor labels = argmax(step.history, 0);  // [v, v, v]
+  const int64_t* lab = labels.data<int64_t>();
+  int64_t count[models::kHistoryChannels] = {0};
+  for (int64_t x = 0; x < vol; ++x)
+    if (change.appeared[x]) ++count[lab[x]];
+  int best = -1;
+  for (int l = 2; l < models::kHistoryChannels; ++l)
+    if (count[l] >= config_.min_part_voxels && (best < 0 || count[l] > count[best])) best = l;
+  if (best < 0) return step;
+  step.part_label = best;
+
+  const Tensor out = joint_->forward(unsqueeze(models::make_joint_input(prev.voxels, cur.voxels), 0));
+  std::vector<float> mask(vol, 0.0f);
+  for (int64_t x = 0; x < vol; ++x) mask[x] = lab[x] == best ? 1.0f : 0.0f;
+  const models::JointEstimate e = models::estimate_joint(out.data<float>(), mask.data(), grid);
+  if (!e.valid) return step;
+  step.has_joint = true;
+  StepJoint& j = step.joint;
+  j.prismatic_probability = e.prismatic_probability;
+  j.type = e.prismatic_probability > 0.5 ? kPrismatic : kRevolute;
+  j.axis = Eigen::Vector3d(e.axis[0], e.axis[1], e.axis[2]).normalized();
+  if (j.type == kRevolute) {
+    j.pivot = Eigen::Vector3d(e.pivot[0], e.pivot[1], e.pivot[2]);
+  } else {  // a prismatic joint has no line: its "pivot" is the part's centre
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    int64_t n = 0;
+    const double size = grid.voxel_size();
+    for (int64_t x = 0; x < vol; ++x)
+      if (mask[x] > 0) {
+        c += Eigen::Vector3d(grid.min[0] + (x / (v * v) + 0.5) * size, grid.min[1] + ((x / v) % v + 0.5) * size,
+                             grid.min[2] + (x % v + 0.5) * size);
+        ++n;
+      }
+    j.pivot = c / static_cast<double>(n);
+  }
+
+  // The part's points at t that appeared at t: the moved surface.
+  std::vector<Eigen::Vector3f> moved_points;
+  const float* p = cur.points.data<float>();
+  const int64_t n = cur.points.size(0);
+  const double size = grid.voxel_size();
+  for (int64_t i = 0; i < n; ++i) {
+    int64_t idx[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
+      inside = inside && idx[a] >= 0 && idx[a] < v;
+    }
+    if (!inside) continue;
+    const int64_t x = (idx[0] * v + idx[1]) * v + idx[2];
+    if (lab[x] == best && change.appeared[x]) moved_points.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
+  }
+  std::vector<uint8_t> occupied_prev(vol);
+  const float* occ = prev.voxels.data<float>();
+  for (int64_t x = 0; x < vol; ++x) occupied_prev[x] = occ[x] > 0;
+  j.amount = estimate_motion_amount(moved_points, occupied_prev, grid, j.type, j.axis, j.pivot).amount;
+  return step;
+}
+
+}  // namespace sfa::infer

@@ -1,0 +1,46 @@
+// The learned perception of paper §III-B/C: H_t = softmax(AggregationNet(H_{t-1} ⊕ V_{t-1} ⊕ V_t)), and, when a
+// tracked part moved, the joint of the step read back from JointNet(V_{t-1} ⊕ V_t) over that part's voxels
+// (models/joint_geometry.h estimate_joint) plus the amount it moved (infer/motion_amount.h).
+//
+// Which part moved (the issue leaves it open; this is the rule): the voxels newly occupied at t (occupied in V_t,
+// free in V_{t-1}) are where a moving part went. Motion is perceived when the occupancy change (newly occupied +
+// vacated voxels) is at least `min_changed_fraction` of the occupied union; the moved part is the discovered
+// label (2..6) that H_t gives to the most newly occupied voxels, if it has at least `min_part_voxels` of them.
+#pragma once
+#include <memory>
+
+#include "infer/perception.h"
+#include "models/volume_nets.h"
+
+namespace sfa::infer {
+
+struct LearnedPerceptionConfig {
+  double min_changed_fraction = 0.02;
+  int min_part_voxels = 4;
+  bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
+};
+
+// Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).
+struct OccupancyChange {
+  std::vector<uint8_t> appeared;  // [v^3] occupied now, free before
+  int64_t appeared_count = 0, vacated_count = 0, union_count = 0;
+  double changed_fraction() const {
+    return union_count ? static_cast<double>(appeared_count + vacated_count) / static_cast<double>(union_count) : 0.0;
+  }
+};
+OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels);
+
+class LearnedPerception : public Perception {
+ public:
+  LearnedPerception(std::shared_ptr<models::AggregationNet> aggregation, std::shared_ptr<models::JointNet> joint,
+                    const LearnedPerceptionConfig& config = {});
+  const char* name() const override { return "learned"; }
+  PerceptionStep update(const Tensor& history_prev, const Frame& prev, const Frame& cur) override;
+
+ private:
+  std::shared_ptr<models::AggregationNet> aggregation_;
+  std::shared_ptr<models::JointNet> joint_;
+  LearnedPerceptionConfig config_;
+};
+
+}  // namespace sfa::infer

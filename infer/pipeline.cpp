@@ -1,0 +1,87 @@
+#include "infer/pipeline.h"
+
+#include <stdexcept>
+
+#include "infer/joint_fusion.h"
+#include "models/voxel_volume.h"
+#include "tensor/autograd.h"
+#include "tensor/ops.h"
+
+namespace sfa::infer {
+
+Pipeline::Pipeline(InferenceNets nets, const PipelineConfig& config, uint64_t seed,
+                   std::unique_ptr<Perception> perception)
+    : nets_(std::move(nets)), config_(config), perception_(std::move(perception)), rng_(seed), seed_(seed) {
+  if (!nets_.hold || !nets_.push || !nets_.aggregation || !nets_.joint)
+    throw std::invalid_argument("Pipeline: all four nets are needed (hold, push, aggregation, joint)");
+  if (!perception_) perception_ = std::make_unique<LearnedPerception>(nets_.aggregation, nets_.joint, config_.perception);
+}
+
+PerceptionStep Pipeline::observe(const Frame& frame) {
+  const int64_t v = grid().resolution;
+  if (!frame.points.defined() || frame.points.dim() != 2 || frame.points.size(1) != 9 || frame.points.size(0) < 2)
+    throw std::invalid_argument("observation: expected points [n >= 2, 9], got " +
+                                (frame.points.defined() ? frame.points.str() : std::string("none")));
+  if (!frame.voxels.defined() || frame.voxels.shape() != Shape{7, v, v, v})
+    throw std::invalid_argument("observation: expected voxels [7, " + std::to_string(v) + ", " + std::to_string(v) +
+                                ", " + std::to_string(v) + "] (the nets' grid), got " +
+                                (frame.voxels.defined() ? frame.voxels.str() : std::string("none")));
+  if (!started()) {
+    frame_ = frame;
+    history_ = models::initial_history(frame.voxels);
+    return PerceptionStep{history_, false, -1, false, {}};
+  }
+  PerceptionStep step = perception_->update(history_, frame_, frame);
+  ++steps_;
+  history_ = step.history;
+  frame_ = frame;
+  if (step.has_joint && step.part_label >= 2) estimates_[step.part_label].push_back(step.joint);
+  return step;
+}
+
+PerceptionStep Pipeline::observe_views(const std::vector<datagen::RenderedView>& views,
+                                       const std::vector<datagen::Camera>& cameras) {
+  const datagen::Observation obs =
+      datagen::make_observation(views, cameras, config_.observation, static_cast<uint32_t>(seed_ + 7919u * steps_));
+  return observe(frame_from_observation(obs, grid()));
+}
+
+PerceptionStep Pipeline::observe_cloud(const RecordedCloud& cloud, const char* what) {
+  return observe(frame_from_cloud(cloud, config_.observation, grid(), static_cast<uint32_t>(seed_ + 7919u * steps_), what));
+}
+
+Action Pipeline::next_action() {
+  if (!started()) throw std::logic_error("Pipeline::next_action: observe() the object first");
+  return learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_);
+}
+
+std::vector<int32_t> Pipeline::history_labels() const {
+  if (!started()) return {};
+  const std::vector<int64_t> l = argmax(history_, 0).to_vector<int64_t>();
+  return std::vector<int32_t>(l.begin(), l.end());
+}
+
+ArticulatedModel Pipeline::model(const std::string& object_id) const {
+  if (!started()) throw std::logic_error("Pipeline::model: nothing observed yet");
+  ArticulatedModel m;
+  m.object_id = object_id;
+  const int64_t vol = history_.numel() / models::kHistoryChannels;
+  const float* h = history_.data<float>();
+  ModelPart base;
+  base.label = 1;
+  base.name = "base";
+  base.mesh = extract_part_mesh(h + vol, grid(), config_.mesh);
+  m.parts.push_back(std::move(base));
+  for (const auto& [label, steps] : estimates_) {
+    ModelPart part;
+    part.label = label;
+    part.name = "part_" + std::to_string(label);
+    part.mesh = extract_part_mesh(h + label * vol, grid(), config_.mesh);
+    part.has_joint = true;
+    part.joint = fuse_step_joints(steps);
+    m.parts.push_back(std::move(part));
+  }
+  return m;
+}
+
+}  // namespace sfa::infer

@@ -1,0 +1,80 @@
+// The simulator-free interaction–perception loop (paper §III, SPEC §4-5): what a robot program drives with its own
+// observations, and what the simulated driver (infer/episode.h) and `sfa infer --observations` use.
+//
+//   Pipeline p(nets, config, seed);
+//   p.observe(frame_0);                    // P_0, V_0; H_0 = every occupied voxel is the base (label 1)
+//   for t = 1..T:
+//     Action a = p.next_action();          // hold + push from the learned nets (or choose your own)
+//     ... execute a, observe ...
+//     p.observe(frame_t);                  // H_t = aggregation; a joint estimate when a tracked part moved
+//   ArticulatedModel m = p.model();         // parts, fused joints, meshes
+//
+// Frames come from rendered RGB-D views with camera poses (observe_views), recorded clouds (observe_cloud) or are
+// built by the caller (infer/frame.h), all in the normalised world frame of SPEC §2.
+#pragma once
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "datagen/observe/observation.h"
+#include "infer/action_policy.h"
+#include "infer/articulated_model.h"
+#include "infer/frame.h"
+#include "infer/inference_nets.h"
+#include "infer/learned_perception.h"
+#include "infer/part_mesh.h"
+#include "infer/perception.h"
+
+namespace sfa::infer {
+
+struct PipelineConfig {
+  LearnedPolicyConfig policy;
+  LearnedPerceptionConfig perception;
+  datagen::ObservationConfig observation;  // views / recorded clouds → P_t (n points) and V_t
+  PartMeshConfig mesh;
+};
+
+class Pipeline {
+ public:
+  // perception: null = the learned one (AggregationNet + JointNet of `nets`).
+  Pipeline(InferenceNets nets, const PipelineConfig& config, uint64_t seed,
+           std::unique_ptr<Perception> perception = nullptr);
+
+  const models::VoxelGrid& grid() const { return nets_.grid(); }
+  const PipelineConfig& config() const { return config_; }
+  int steps() const { return steps_; }               // observations after the first
+  bool started() const { return frame_.points.defined(); }
+
+  // The first call sets P_0, V_0 and H_0 and returns an empty step; every later one is the observation after an
+  // action and returns what perception made of it.
+  PerceptionStep observe(const Frame& frame);
+  PerceptionStep observe_views(const std::vector<datagen::RenderedView>& views,
+                               const std::vector<datagen::Camera>& cameras);
+  PerceptionStep observe_cloud(const RecordedCloud& cloud, const char* what = "point cloud");
+
+  // The learned action for the current observation and history (throws before the first observe()).
+  Action next_action();
+
+  const Frame& frame() const { return frame_; }
+  const Tensor& history() const { return history_; }           // H_t [7, v, v, v]
+  std::vector<int32_t> history_labels() const;                 // argmax of H_t, [v^3]
+  // Step estimates per part label (2..6), in step order.
+  const std::map<int, std::vector<StepJoint>>& part_estimates() const { return estimates_; }
+
+  // Parts with at least one joint estimate become model parts with their fused joint (infer/joint_fusion.h);
+  // label 1 is the base; every part's mesh comes from its history channel (infer/part_mesh.h).
+  ArticulatedModel model(const std::string& object_id = "object") const;
+
+ private:
+  InferenceNets nets_;
+  PipelineConfig config_;
+  std::unique_ptr<Perception> perception_;
+  nn::Rng rng_;
+  uint64_t seed_;
+  int steps_ = 0;
+  Frame frame_;
+  Tensor history_;
+  std::map<int, std::vector<StepJoint>> estimates_;
+};
+
+}  // namespace sfa::infer

@@ -15,6 +15,7 @@
 #include "datagen/render/rasterizer.h"
 #include "datagen/render/triangle_soup.h"
 #include "datagen/sim/simulation.h"
+#include "infer/part_matching.h"
 
 namespace sfa::infer {
 namespace {
@@ -209,6 +210,12 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
     }
     res.step_predicted_labels.push_back(pipe.history_labels());
     res.step_points.push_back(obs.points);
+    if (rec) {  // mean IoU over the GT parts seen so far, after the one-to-one matching (infer/part_matching.h)
+      const std::vector<PartMatch> m = match_parts(res.step_predicted_labels.back(), res.step_truth_labels.back());
+      double sum = 0;
+      for (const PartMatch& p : m) sum += p.iou;
+      rec->part_iou_after = m.empty() ? 0 : sum / static_cast<double>(m.size());
+    }
     return obs;
   };
 

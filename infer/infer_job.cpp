@@ -8,6 +8,7 @@
 #include "datagen/objects/load_object.h"
 #include "datagen/procedural/categories.h"
 #include "infer/default_config.h"
+#include "infer/metrics.h"
 #include "infer/recorded_clouds.h"
 #include "infer/result_image.h"
 #include "infer/steps_json.h"
@@ -63,6 +64,29 @@ std::vector<ResultPanelStep> result_panels(const EpisodeResult& r, const models:
     panels.push_back(std::move(p));
   }
   return panels;
+}
+
+// The scores of SPEC §6 against the simulated object's ground truth (the code `sfa eval` uses).
+void print_score(const EpisodeResult& r) {
+  const EpisodeScore s = score_episode(r);
+  std::printf("score: part IoU %.3f (mean over %zu GT parts), optimal actions %d/%d\n", s.mean_part_iou, s.parts.size(),
+              s.optimal_steps, s.steps);
+  for (const PartScore& p : s.parts) {
+    std::printf("  GT part %d %-9s matched %-3s IoU %.3f", p.truth_id,
+                p.truth_type < 0 ? "base" : type_name(p.truth_type),
+                p.predicted_label >= 1 ? std::to_string(p.predicted_label).c_str() : "-", p.iou);
+    if (std::isfinite(p.chamfer)) std::printf("  chamfer %.2f", p.chamfer);
+    if (p.truth_type >= 0) {
+      if (!p.joint_found) {
+        std::printf("  joint not found");
+      } else {
+        std::printf("  type %s  axis %.1f deg", p.type_correct ? "ok" : "WRONG", p.axis_angle_deg);
+        if (std::isfinite(p.axis_position_error)) std::printf("  position %.3f", p.axis_position_error);
+        std::printf("  state %.3g %s", p.state_error, p.truth_type == kRevolute ? "deg" : "units");
+      }
+    }
+    std::printf("\n");
+  }
 }
 
 // Perception only: the clouds of a folder in order, no actions.
@@ -140,7 +164,10 @@ InferOutcome run_infer_job(const InferJob& job) {
   write_urdf(out.result.model, job.out_dir);
   write_text_atomic(job.out_dir / "steps.json", steps_json(out.result));
   write_result_png(job.out_dir / "result.png", result_panels(out.result, nets.grid()), out.result.model);
-  if (!job.quiet) print_model(out.result.model);
+  if (!job.quiet) {
+    print_model(out.result.model);
+    if (out.has_truth) print_score(out.result);
+  }
   return out;
 }
 

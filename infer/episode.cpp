@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/random.h"
 #include "datagen/episodes/episode.h"
 #include "datagen/episodes/joint_motion.h"
 #include "datagen/episodes/part_labels.h"
@@ -166,13 +167,13 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
   datagen::Simulation sim(obj, opt.sim);
   std::vector<double> q0 = datagen::rest_state(obj);
   if (opt.random_initial_state) {
-    nn::Rng r(datagen::derive_seed(seed, kInitialState));
+    nn::Rng r(core::derive_seed(seed, kInitialState));
     for (int j : datagen::plannable_joints(obj)) q0[j] = r.uniform(obj.joints[j].lower, obj.joints[j].upper);
   }
   sim.set_joint_positions(q0);
-  const std::vector<datagen::Camera> cameras = datagen::make_camera_rig(opt.cameras, datagen::derive_seed(seed, kCameras));
-  Pipeline pipe(nets, opt.pipeline, datagen::derive_seed(seed, kPipeline), std::move(perception));
-  nn::Rng rng(datagen::derive_seed(seed, kPolicy));
+  const std::vector<datagen::Camera> cameras = datagen::make_camera_rig(opt.cameras, core::derive_seed(seed, kCameras));
+  Pipeline pipe(nets, opt.pipeline, core::derive_seed(seed, kPipeline), std::move(perception));
+  nn::Rng rng(core::derive_seed(seed, kPolicy));
   datagen::SurfaceHistory seen(obj.links.size(), opt.history_leaf);
 
   // Render the current state, fold it into the GT history, hand it to the pipeline.
@@ -183,11 +184,11 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
     std::vector<datagen::RenderedView> views = datagen::render_views(datagen::posed_soup(obj, q), cameras, opt.raster);
     if (opt.depth_noise.enabled())
       for (size_t c = 0; c < views.size(); ++c)
-        datagen::add_depth_noise(views[c], opt.depth_noise, datagen::derive_seed(seed, kNoise + t * views.size() + c));
+        datagen::add_depth_noise(views[c], opt.depth_noise, core::derive_seed(seed, kNoise + t * views.size() + c));
     datagen::Observation obs;
     try {
       obs = datagen::make_observation(views, cameras, opt.pipeline.observation,
-                                      static_cast<uint32_t>(datagen::derive_seed(seed, kSampling + t)));
+                                      static_cast<uint32_t>(core::derive_seed(seed, kSampling + t)));
     } catch (const std::exception& e) {
       throw std::runtime_error("object '" + obj.id + "' step " + std::to_string(t) + ": " + e.what());
     }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "core/text_file.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/procedural/categories.h"
 #include "infer/default_config.h"
@@ -162,7 +163,7 @@ InferOutcome run_infer_job(const InferJob& job) {
     out.has_truth = true;
   }
   write_urdf(out.result.model, job.out_dir);
-  write_text_atomic(job.out_dir / "steps.json", steps_json(out.result));
+  core::write_text_atomic(job.out_dir / "steps.json", steps_json(out.result));
   write_result_png(job.out_dir / "result.png", result_panels(out.result, nets.grid()), out.result.model);
   if (!job.quiet) {
     print_model(out.result.model);

@@ -2,9 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
-#include <stdexcept>
 
 namespace sfa::infer {
 namespace {
@@ -67,19 +65,6 @@ std::string steps_json(const EpisodeResult& r) {
   }
   o << "\n  ],\n  \"seconds_total\": " << num(r.seconds_total) << "\n}\n";
   return o.str();
-}
-
-void write_text_atomic(const std::filesystem::path& file, const std::string& text) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    f.flush();
-    if (!f) throw std::runtime_error(file.string() + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error(file.string() + ": cannot write (" + ec.message() + ")");
 }
 
 }  // namespace sfa::infer

@@ -2,15 +2,12 @@
 // (point, direction), what the simulator moved, what perception saw and the step's joint estimate, timings — and
 // the final joints of the model.
 #pragma once
-#include <filesystem>
 #include <string>
 
 #include "infer/episode.h"
 
 namespace sfa::infer {
 
-std::string steps_json(const EpisodeResult& result);
-// Atomic (temp file + rename); throws std::runtime_error naming the file on failure.
-void write_text_atomic(const std::filesystem::path& file, const std::string& text);
+std::string steps_json(const EpisodeResult& result);  // written with core::write_text_atomic
 
 }  // namespace sfa::infer

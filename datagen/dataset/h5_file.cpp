@@ -94,7 +94,11 @@ Handle create_file(const std::string& path) {
   silence_errors();
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_obj_track_times(fcpl.id(), 0);  // the root group, too
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), H5P_DEFAULT), H5Fclose);
+  // The HDF5 1.10 file format checksums every metadata block (superblock, object headers with their attributes,
+  // chunk indexes), so a damaged attribute is a read error instead of a silently different value.
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST);
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), H5Fclose);
   if (!f.valid()) fail(path, "cannot create HDF5 file (directory missing or not writable?)");
   return f;
 }
@@ -228,6 +232,7 @@ void write_dataset(hid_t loc, const std::string& name, const std::vector<T>& dat
     H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(dcpl.id());
     H5Pset_deflate(dcpl.id(), 4);
+    H5Pset_fletcher32(dcpl.id());  // a checksum of each stored chunk: damaged data is a read error
   }
   Handle ds(H5Dcreate2(loc, name.c_str(), file_type<T>(), space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
             H5Dclose);
@@ -258,7 +263,10 @@ std::vector<T> read_dataset(hid_t loc, const std::string& name, const std::vecto
     fail(where, "dataset '" + name + "' has shape " + shape(actual) + ", expected " + shape(expected));
   }
   hsize_t total = 1;
-  for (hsize_t d : dims) total *= d;
+  for (hsize_t d : dims) total = d != 0 && total > kMaxDatasetValues / d ? kMaxDatasetValues + 1 : total * d;
+  if (total > kMaxDatasetValues)
+    fail(where, "dataset '" + name + "' declares more than " + std::to_string(kMaxDatasetValues) +
+                    " values (file damaged?)");
   std::vector<T> out(total);
   if (total > 0 && H5Dread(ds.id(), native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(where, "cannot read dataset '" + name + "' (file truncated or corrupt?)");

@@ -31,7 +31,7 @@ class Handle {
 
 void silence_errors();
 
-Handle create_file(const std::string& path);       // truncates
+Handle create_file(const std::string& path);       // truncates; HDF5 1.10 format (checksummed metadata)
 Handle open_file_readonly(const std::string& path);  // throws "<path>: not a readable HDF5 file (truncated ...)"
 bool has_object(hid_t loc, const std::string& name);
 bool has_attribute(hid_t loc, const std::string& name);
@@ -49,11 +49,15 @@ double read_double_attr(hid_t loc, const std::string& name, const std::string& w
 std::string read_string_attr(hid_t loc, const std::string& name, const std::string& where);
 std::vector<float> read_float_array_attr(hid_t loc, const std::string& name, const std::string& where);
 
-// Datasets: `dims` row-major; gzip + shuffle, chunked (contiguous when empty). T in {float, double, int8..int64,
+// Datasets: `dims` row-major; gzip + shuffle + Fletcher-32 checksum, chunked (contiguous when empty). T in {float, double, int8..int64,
 // uint8..uint64}.
 template <class T>
 void write_dataset(hid_t loc, const std::string& name, const std::vector<T>& data, const std::vector<hsize_t>& dims,
                    const std::string& where);
+// More values than any sfa dataset holds (v = 512 voxels x 6 features is 8e8): a read that declares more is a
+// damaged file, refused before allocating.
+inline constexpr hsize_t kMaxDatasetValues = hsize_t(1) << 31;
+
 // Reads a dataset converting to T; `expected` gives the dims to enforce, -1 for any size on that axis. Returns
 // the actual dims through `dims_out` when given. Shape or rank mismatch throws naming `where` and the dataset.
 template <class T>

@@ -48,6 +48,7 @@ DatasetReader::DatasetReader(const std::filesystem::path& path, int downsample)
   header_.format_version = static_cast<int>(h5::read_int_attr(f, "format_version", path_));
   if (header_.format_version != kFormatVersion)
     throw std::runtime_error(path_ + ": dataset format version " + std::to_string(header_.format_version) +
+                             (header_.format_version == 1 ? " (written by an older sfa, without checksums)" : "") +
                              ", this sfa reads version " + std::to_string(kFormatVersion) +
                              " (regenerate it with this sfa datagen)");
   header_.resolution = static_cast<int>(h5::read_int_attr(f, "resolution", path_));

@@ -9,7 +9,8 @@
 
 namespace sfa::datagen::dataset {
 
-inline constexpr int kFormatVersion = 1;
+// 2: metadata and data checksummed (HDF5 1.10 file format + Fletcher-32 chunks); version 1 files are refused.
+inline constexpr int kFormatVersion = 2;
 inline constexpr int kPointChannels = 9;   // xyz, normal, rgb
 inline constexpr int kVoxelChannels = 7;   // occupancy, mean normal (3), mean rgb (3): V_t of SPEC §3
 inline constexpr int kNumLabels = 7;       // d of SPEC §2: 0 free, 1 base + undiscovered, 2..6 discovered

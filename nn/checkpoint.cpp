@@ -208,6 +208,10 @@ StoredInfo stored_info(hid_t ds, const std::string& path, const std::string& nam
 // Reads every dataset of a group into new tensors (names in HDF5's name order).
 NamedTensors read_group(hid_t file, const char* gname, const std::string& path) {
   H5Id group = checked(H5Gopen2(file, gname, H5P_DEFAULT), H5Gclose, path, std::string("no group ") + gname);
+  // Tensors are stored uncompressed, so none can hold more bytes than the file: a larger declared shape is damage,
+  // refused before allocating.
+  hsize_t file_bytes = 0;
+  if (H5Fget_filesize(file, &file_bytes) < 0) fail(path, "cannot get the file size");
   NamedTensors out;
   for (const std::string& name : member_names(group.get(), path, gname)) {
     H5Id ds = checked(H5Dopen2(group.get(), name.c_str(), H5P_DEFAULT), H5Dclose, path,
@@ -215,6 +219,11 @@ NamedTensors read_group(hid_t file, const char* gname, const std::string& path) 
     const StoredInfo info = stored_info(ds.get(), path, name);
     if (!info.supported)
       fail(path, std::string(gname) + "/" + name + " has an unsupported datatype or rank (float32/float64/int64, ≤ 6 dims)");
+    hsize_t bytes = dtype_size(info.dtype);
+    for (int64_t d : info.shape) bytes = d != 0 && bytes > file_bytes / hsize_t(d) ? file_bytes + 1 : bytes * hsize_t(d);
+    if (bytes > file_bytes)
+      fail(path, std::string(gname) + "/" + name + " declares shape " + shape_str(info.shape) + ", more data than the " +
+                     std::to_string(file_bytes) + "-byte file holds (damaged file?)");
     Tensor t = Tensor::empty(info.shape, info.dtype);
     if (t.numel() > 0 && H5Dread(ds.get(), memory_type(info.dtype), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
       fail(path, std::string("cannot read ") + gname + "/" + name + " (corrupted or truncated file?)");
@@ -258,7 +267,12 @@ void save_checkpoint(const std::string& path, const Module& model, const Checkpo
   quiet_hdf5();
   const std::string tmp = path + ".tmp-" + std::to_string(getpid());
   try {
-    H5Id file = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose, path,
+    // The HDF5 1.10 file format checksums the metadata (attributes such as config and lr, object headers),
+    // as Fletcher-32 does the tensors: damage anywhere is a read error, never a silently different value.
+    H5Id fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path, "file access properties");
+    if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0)
+      fail(path, "cannot select the HDF5 1.10 file format");
+    H5Id file = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose, path,
                         "cannot create temporary file " + tmp);
     write_string_attr(file.get(), "format", kFormat, path);
     write_scalar_attr<int64_t>(file.get(), "format_version", kCheckpointFormatVersion, H5T_STD_I64LE, H5T_NATIVE_INT64, path);

@@ -10,6 +10,9 @@
 //   /optimizer             only when saved with an optimizer; attributes kind ("sgd" | "adam" | "adamw") and lr
 //                          (float64); datasets "<param name>.step" (int64 [1]), "<param name>.exp_avg", ...
 //                          (Optimizer::state()).
+// Files are written in the HDF5 1.10 format, whose metadata (attributes, object headers, chunk indexes) is
+// checksummed, so damage anywhere is a read error (older 1.8-format checkpoints still load). A tensor whose
+// declared shape holds more bytes than the file is refused before allocating (tensors are stored uncompressed).
 // Writes go to "<path>.tmp-<pid>" and are renamed over `path` only when complete, so a crash never leaves a
 // partial file under the real name. HDF5's own error printing is switched off; every HDF5 failure becomes a
 // std::runtime_error that names the file.

@@ -1,13 +1,16 @@
 #include "datagen/objects/object_meta.h"
 
 #include <cctype>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
+
+#include "datagen/objects/bounded_file.h"
 
 namespace sfa::datagen {
 
 namespace {
+
+constexpr int kMaxJsonNesting = 64;
+constexpr uintmax_t kMaxMetaJsonBytes = 1u << 20;  // PartNet-Mobility's meta.json files are < 1 KB
 
 struct Scanner {
   const std::string& s;
@@ -43,17 +46,19 @@ struct Scanner {
       }
     }
   }
-  // Skips any JSON value (used for values of keys we do not read).
-  void skip_value() {
+  // Skips any JSON value (used for values of keys we do not read). Recursive, so nesting is bounded: a file of
+  // a million '[' would otherwise overflow the stack.
+  void skip_value(int depth = 0) {
     char c = peek();
     if (c == '"') { string(); return; }
     if (c == '{' || c == '[') {
+      if (depth >= kMaxJsonNesting) fail("nested deeper than " + std::to_string(kMaxJsonNesting) + " levels");
       const char close = c == '{' ? '}' : ']';
       ++i;
       if (peek() == close) { ++i; return; }
       while (true) {
         if (close == '}') { string(); expect(':'); }
-        skip_value();
+        skip_value(depth + 1);
         if (peek() == ',') { ++i; continue; }
         expect(close);
         return;
@@ -91,11 +96,7 @@ std::optional<std::string> json_string_value(const std::string& json, const std:
 ObjectMeta read_object_meta(const std::filesystem::path& meta_json) {
   ObjectMeta meta;
   if (!std::filesystem::exists(meta_json)) return meta;
-  std::ifstream in(meta_json, std::ios::binary);
-  if (!in) throw std::runtime_error(meta_json.string() + ": cannot read");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str(), file = meta_json.string();
+  const std::string text = read_bounded_file(meta_json, kMaxMetaJsonBytes, "meta.json"), file = meta_json.string();
   if (auto cat = json_string_value(text, "model_cat", file)) meta.category = *cat;
   if (auto src = json_string_value(text, "source", file)) meta.source = *src;
   return meta;

@@ -90,5 +90,11 @@ TEST(MutationObjects, MtlMutationsLoadOrFailCleanly) {
   EXPECT_GT(a.refused + b.refused, 50);
 }
 
+TEST(MutationObjects, MetaJsonMutationsLoadOrFailCleanly) {
+  const Outcome o = run_mutations("meta.json", 400, 19);
+  EXPECT_EQ(o.loaded + o.refused, 400);
+  EXPECT_GT(o.refused, 50);
+}
+
 }  // namespace
 }  // namespace sfa::datagen

@@ -172,5 +172,12 @@ TEST(UntrustedUrdf, ALinkWithTwoParentJointsIsRefused) {
   EXPECT_HAS(load_error(d.path()), "link 'part' is the child of two joints ('hinge' and 'again', line 6)");
 }
 
+TEST(UntrustedMeta, DeeplyNestedJsonIsAnErrorNotAStackOverflow) {
+  TempObjectDir d;
+  write_object(d, box_obj(1, 0.1, 1, 1));
+  d.write("meta.json", "{\"x\": " + std::string(1000000, '[') + "}");
+  EXPECT_HAS(load_error(d.path()), "meta.json: malformed JSON: nested deeper than 64 levels");
+}
+
 }  // namespace
 }  // namespace sfa::datagen

@@ -20,6 +20,12 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
 endif()
 
 option(SFA_BUILD_TESTS "Build the GoogleTest suites" ON)
+# AddressSanitizer + UndefinedBehaviorSanitizer for every target (scripts/test.sh --sanitize builds build-sanitize/).
+option(SFA_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(SFA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 option(SFA_BUILD_BENCH "Build the benchmarks (need OpenBLAS)" ON)
 
 # Every dependency of SPEC §1 is required at configure time, so a missing one fails here with its name.

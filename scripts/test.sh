@@ -1,7 +1,24 @@
 #!/usr/bin/env bash
 # Set up (deps + build) if needed, then run every GoogleTest suite through ctest.
+#   scripts/test.sh [ctest args]             Release build in build/
+#   scripts/test.sh --sanitize [ctest args]  ASan + UBSan build in build-sanitize/ (-O1 -g), whole suite; any
+#                                            sanitizer report fails its test (halt_on_error, no UB recovery)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+if [[ "${1:-}" == "--sanitize" ]]; then
+  shift
+  SFA_NO_BUILD=1 bash scripts/setup.sh
+  cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+    -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g" -DSFA_SANITIZE=ON -DSFA_BUILD_BENCH=OFF \
+    -DCMAKE_CXX_COMPILER_LAUNCHER=ccache -DCMAKE_C_COMPILER_LAUNCHER=ccache >/dev/null
+  nice cmake --build build-sanitize -j "${SFA_JOBS:-$(nproc)}"
+  cd build-sanitize
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1}"
+  export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$PWD/../scripts/lsan.supp}"
+  export UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}"
+  ctest --output-on-failure --timeout 1800 -j "${SFA_JOBS:-$(nproc)}" "$@"
+  exit
+fi
 bash scripts/setup.sh
 cd build
 ctest --output-on-failure -j "${SFA_JOBS:-$(nproc)}" "$@"

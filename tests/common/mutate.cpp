@@ -16,10 +16,17 @@ const std::vector<std::string>& hostile_tokens() {
   return tokens;
 }
 
-std::string deep_nesting(size_t levels) {
+// XML elements, JSON / YAML flow sequences or YAML block mappings nested `levels` deep.
+std::string deep_nesting(size_t levels, size_t style) {
   std::string s;
-  for (size_t i = 0; i < levels; ++i) s += "<a>";
-  for (size_t i = 0; i < levels; ++i) s += "</a>";
+  if (style == 0) {
+    for (size_t i = 0; i < levels; ++i) s += "<a>";
+    for (size_t i = 0; i < levels; ++i) s += "</a>";
+  } else if (style == 1) {
+    s = std::string(levels, '[') + std::string(levels, ']');
+  } else {
+    for (size_t i = 0; i < std::min<size_t>(levels, 2500); ++i) s += "\n" + std::string(i, ' ') + "a:";
+  }
   return s;
 }
 
@@ -73,7 +80,7 @@ Mutation mutate(const std::string& original, std::mt19937_64& rng, bool binary, 
     case MutationKind::InsertToken: {
       const auto& tokens = hostile_tokens();
       const size_t pick = uniform(0, tokens.size());  // == size: deep nesting
-      const std::string token = pick < tokens.size() ? tokens[pick] : deep_nesting(uniform(100, 60000));
+      const std::string token = pick < tokens.size() ? tokens[pick] : deep_nesting(uniform(100, 60000), uniform(0, 2));
       const size_t at = uniform(0, n);
       m.text.insert(at, token);
       m.description = "inserted " + (pick < tokens.size() ? "'" + token.substr(0, 40) + "'" : "deep nesting") +

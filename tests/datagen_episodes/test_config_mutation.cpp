@@ -1,0 +1,28 @@
+// Mutation test of the datagen config reader: seeded mutations of configs/datagen/cpu-small.yaml (bytes, lines,
+// "nan", "1e400", deep YAML nesting, ...) parse or fail with one clean error; never a signal or a hang.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "datagen/episodes/datagen_config.h"
+#include "tests/common/mutation_run.h"
+
+namespace sfa::datagen {
+namespace {
+
+TEST(ConfigMutation, DatagenConfigMutationsParseOrFailCleanly) {
+  std::stringstream text;
+  text << std::ifstream(std::string(SFA_TEST_DATA) + "/../../configs/datagen/cpu-small.yaml").rdbuf();
+  ASSERT_FALSE(text.str().empty());
+  const auto start = std::chrono::steady_clock::now();
+  const sfa::testing::MutationOutcome o = sfa::testing::run_text_mutations(
+      text.str(), 1200, 14, [](const std::string& t) { parse_datagen_config(t, "cpu-small.yaml"); });
+  EXPECT_EQ(o.parsed + o.refused, 1200);
+  EXPECT_GT(o.refused, 300);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+}
+
+}  // namespace
+}  // namespace sfa::datagen

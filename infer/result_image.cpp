@@ -21,7 +21,8 @@ using datagen::RgbImage;
 using Colour = Eigen::Vector3f;
 
 const Colour kWhite(1, 1, 1), kBlack(0, 0, 0), kFrame(0.82f, 0.82f, 0.82f), kText(0.1f, 0.1f, 0.1f);
-const Colour kHold(1.0f, 0.85f, 0.0f), kPush(1.0f, 0.45f, 0.0f);
+// The hold marker is a black-and-white target: no part colour (part_color.h covers the hues) can hide it.
+const Colour kHold(1.0f, 1.0f, 1.0f), kPush(1.0f, 0.45f, 0.0f);
 const Colour kRevoluteAxis(0.85f, 0.1f, 0.65f), kPrismaticAxis(0.1f, 0.35f, 0.95f);
 
 // In front of the object's +X face (where procedural objects open), from the right and above, looking at the

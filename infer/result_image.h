@@ -1,9 +1,9 @@
 // result.png of `sfa infer`: one panel per interaction step — the observed cloud P_{t-1} coloured by the part label
-// each point has in the history after the step, the hold point (a ring) and the push arrow (ending at the push
-// point, along the push direction) — and a last panel with the part meshes (flat shaded, one colour per part) and
-// the joint axes drawn as lines through the pivot (revolute magenta, prismatic blue). Every panel is seen from the
-// same fixed oblique camera (in front of the object's +X face, from the right and above) and carries a title and a
-// legend. Panels are laid out three per row.
+// each point has in the history after the step, the hold point (a black and white target) and the push arrow
+// (ending at the push point, along the push direction) — and a last panel with the part meshes (flat shaded, one
+// colour per part) and the joint axes drawn as lines through the pivot (revolute magenta, prismatic blue). Every
+// panel is seen from the same fixed oblique camera (in front of the object's +X face, from the right and above) and
+// carries a title and a legend. Panels are laid out three per row.
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>

@@ -83,9 +83,9 @@ TEST(ResultImage, OnePanelPerStepPlusTheModel) {
   EXPECT_EQ(count_in_panel(img, layout, 0, shade_of(part_color(2))), 0);
   EXPECT_GT(count_in_panel(img, layout, 1, shade_of(part_color(2))), 1000);
   EXPECT_GT(count_in_panel(img, layout, 1, shade_of(part_color(1))), 1000);
-  // Hold marker (yellow) and push arrow (orange) in every step panel.
+  // Hold marker (black rings: the cloud has no black) and push arrow (orange) in every step panel.
   for (int p = 0; p < 3; ++p) {
-    EXPECT_GT(count_in_panel(img, layout, p, [](const Eigen::Vector3f& c) { return is(c, {1.0f, 0.85f, 0.0f}); }), 30);
+    EXPECT_GT(count_in_panel(img, layout, p, [](const Eigen::Vector3f& c) { return is(c, {0, 0, 0}); }), 100);
     EXPECT_GT(count_in_panel(img, layout, p, [](const Eigen::Vector3f& c) { return is(c, {1.0f, 0.45f, 0.0f}); }), 30);
   }
   // The model panel: all three part colours and both axis colours.

@@ -6,6 +6,10 @@
 //   build/bench/bench_sparse --train aggregation|joint --data x.h5 --preset configs/models/paper.yaml [--reps 2]
 //     one training step (forward, the trainer's loss, backward, AdamW) on batch 1 built from the file (steps 0→1 of
 //     episode 0), dense and sparse backends of the same preset. Prints `dense_s=.. sparse_s=.. sites=..`.
+//   build/bench/bench_sparse --coverage --data x.h5 [--res 48]
+//     over every move t-1 -> t of the file: the share of H_t^gt's non-free voxels that lie on the aggregation net's
+//     sparse sites (H_{t-1}^gt not free ∪ V_{t-1} ∪ V_t, models/sparse_sites.h) for site margins 0..3, and the
+//     sites' share of the grid. Prints `margin=<r> coverage=<share> sites_per_voxel=<share>` per margin.
 // The dataset's volumes are downsampled at read time when its resolution is a multiple of --res.
 #include <omp.h>
 #include <time.h>
@@ -20,6 +24,7 @@
 #include "datagen/dataset/reader.h"
 #include "bench/bench_clock.h"
 #include "models/model_io.h"
+#include "models/sparse_sites.h"
 #include "models/voxel_volume.h"
 #include "nn/conv.h"
 #include "nn/optim.h"
@@ -151,11 +156,46 @@ int run_train(const std::string& data, const std::string& net, const std::string
   return 0;
 }
 
+int run_coverage(const std::string& data, int64_t res) {
+  const auto reader = open_at(data, res);
+  const int64_t v = reader.resolution();
+  int64_t covered[4] = {0, 0, 0, 0}, sites[4] = {0, 0, 0, 0}, target = 0, voxels_seen = 0;
+  for (size_t e = 0; e < reader.num_episodes(); ++e) {
+    auto prev = reader.read_step(e, 0);
+    for (int t = 1; t <= reader.header().num_steps; ++t) {
+      auto now = reader.read_step(e, t);
+      const Tensor h0 = models::densify_labels_ijk(prev.history.ijk, prev.history.labels, v);
+      const Tensor input = unsqueeze(models::make_aggregation_input(models::one_hot_labels(h0), voxels(prev, v),
+                                                                    voxels(now, v)), 0);
+      const Tensor h1 = models::densify_labels_ijk(now.history.ijk, now.history.labels, v);
+      const int64_t* lab = h1.data<int64_t>();
+      std::vector<int64_t> wanted;
+      for (int64_t k = 0; k < h1.numel(); ++k)
+        if (lab[k] != 0) wanted.push_back(k);
+      target += static_cast<int64_t>(wanted.size());
+      voxels_seen += h1.numel();
+      for (int64_t r = 0; r < 4; ++r) {
+        const auto level = models::active_sites(
+            input, {{models::kHistoryChannels, models::kHistoryChannels + models::kVoxelChannels}, 0, r});
+        const auto& keys = level->keys();
+        sites[r] += level->rows();
+        for (int64_t k : wanted) covered[r] += std::binary_search(keys.begin(), keys.end(), k);
+      }
+      prev = std::move(now);
+    }
+  }
+  for (int64_t r = 0; r < 4; ++r)
+    std::printf("margin=%lld coverage=%.4f sites_per_voxel=%.4f\n", static_cast<long long>(r),
+                double(covered[r]) / double(std::max<int64_t>(target, 1)),
+                double(sites[r]) / double(std::max<int64_t>(voxels_seen, 1)));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string data, train_net, preset = "configs/models/paper.yaml";
-  bool conv = false;
+  bool conv = false, coverage = false;
   int64_t res = 48, cin = 32, cout = 32, reps = 5;
   int threads = 2;
   for (int i = 1; i < argc; ++i) {
@@ -168,6 +208,7 @@ int main(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--conv") conv = true;
+    else if (a == "--coverage") coverage = true;
     else if (a == "--train") train_net = value();
     else if (a == "--data") data = value();
     else if (a == "--preset") preset = value();
@@ -185,6 +226,7 @@ int main(int argc, char** argv) {
   try {
     if (data.empty()) throw std::runtime_error("bench_sparse: --data <datagen file> is required");
     if (conv) return run_conv(data, res, cin, cout, reps);
+    if (coverage) return run_coverage(data, res);
     if (train_net == "joint" || train_net == "aggregation") return run_train(data, train_net, preset, reps);
     throw std::runtime_error("bench_sparse: give --conv or --train aggregation|joint");
   } catch (const std::exception& e) {

@@ -9,7 +9,9 @@
 //   build/bench/bench_sparse --coverage --data x.h5 [--res 48]
 //     over every move t-1 -> t of the file: the share of H_t^gt's non-free voxels that lie on the aggregation net's
 //     sparse sites (H_{t-1}^gt not free ∪ V_{t-1} ∪ V_t, models/sparse_sites.h) for site margins 0..3, and the
-//     sites' share of the grid. Prints `margin=<r> coverage=<share> sites_per_voxel=<share>` per margin.
+//     sites' share of the grid, and the share of the moved part's H_t^gt voxels (the joint net's supervised voxels)
+//     on the joint net's sites (V_{t-1} ∪ V_t). Prints `margin=<r> coverage=.. sites_per_voxel=..
+//     joint_part_coverage=..` per margin.
 // The dataset's volumes are downsampled at read time when its resolution is a multiple of --res.
 #include <omp.h>
 #include <time.h>
@@ -160,6 +162,7 @@ int run_coverage(const std::string& data, int64_t res) {
   const auto reader = open_at(data, res);
   const int64_t v = reader.resolution();
   int64_t covered[4] = {0, 0, 0, 0}, sites[4] = {0, 0, 0, 0}, target = 0, voxels_seen = 0;
+  int64_t part_voxels = 0, part_covered[4] = {0, 0, 0, 0};  // the joint net's supervised voxels
   for (size_t e = 0; e < reader.num_episodes(); ++e) {
     auto prev = reader.read_step(e, 0);
     for (int t = 1; t <= reader.header().num_steps; ++t) {
@@ -169,9 +172,12 @@ int run_coverage(const std::string& data, int64_t res) {
                                                                     voxels(now, v)), 0);
       const Tensor h1 = models::densify_labels_ijk(now.history.ijk, now.history.labels, v);
       const int64_t* lab = h1.data<int64_t>();
-      std::vector<int64_t> wanted;
-      for (int64_t k = 0; k < h1.numel(); ++k)
+      std::vector<int64_t> wanted, part;
+      for (int64_t k = 0; k < h1.numel(); ++k) {
         if (lab[k] != 0) wanted.push_back(k);
+        if (prev.move.label >= 2 && lab[k] == prev.move.label) part.push_back(k);
+      }
+      part_voxels += static_cast<int64_t>(part.size());
       target += static_cast<int64_t>(wanted.size());
       voxels_seen += h1.numel();
       for (int64_t r = 0; r < 4; ++r) {
@@ -180,14 +186,20 @@ int run_coverage(const std::string& data, int64_t res) {
         const auto& keys = level->keys();
         sites[r] += level->rows();
         for (int64_t k : wanted) covered[r] += std::binary_search(keys.begin(), keys.end(), k);
+        const auto joint_level = models::active_sites(input, {{models::kHistoryChannels,
+                                                               models::kHistoryChannels + models::kVoxelChannels},
+                                                              -1, r});
+        const auto& jk = joint_level->keys();
+        for (int64_t k : part) part_covered[r] += std::binary_search(jk.begin(), jk.end(), k);
       }
       prev = std::move(now);
     }
   }
   for (int64_t r = 0; r < 4; ++r)
-    std::printf("margin=%lld coverage=%.4f sites_per_voxel=%.4f\n", static_cast<long long>(r),
-                double(covered[r]) / double(std::max<int64_t>(target, 1)),
-                double(sites[r]) / double(std::max<int64_t>(voxels_seen, 1)));
+    std::printf("margin=%lld coverage=%.4f sites_per_voxel=%.4f joint_part_coverage=%.4f\n",
+                static_cast<long long>(r), double(covered[r]) / double(std::max<int64_t>(target, 1)),
+                double(sites[r]) / double(std::max<int64_t>(voxels_seen, 1)),
+                double(part_covered[r]) / double(std::max<int64_t>(part_voxels, 1)));
   return 0;
 }
 

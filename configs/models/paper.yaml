@@ -15,9 +15,16 @@ hold:
 push:
   point_transformer: *point_transformer
 aggregation:
-  unet: &unet
+  unet:
     widths: [32, 64, 128, 256]  # 96^3 -> 48^3 -> 24^3 -> 12^3
+    norm: batch               # batch | group | none (group: backend dense only)
+    groups: 8                 # GroupNorm groups, used with norm: group
+    backend: sparse           # dense | sparse (models/README.md "Backends")
+    site_margin: 0            # sites H_(t-1) not free + V_(t-1) + V_t hold 96-97 % of H_t's voxels
+joint:
+  unet:
+    widths: [32, 64, 128, 256]
     norm: batch
     groups: 8
-joint:
-  unet: *unet
+    backend: sparse
+    site_margin: 1            # V_(t-1) + V_t grown by 1: 95-99 % of the moved part's voxels (79-88 % at 0)

@@ -81,7 +81,11 @@ TEST(ModelConfig, CpuSmallPresetValues) {
   EXPECT_EQ(p.push.point, p.hold.point);  // the YAML anchor shares the backbone
   EXPECT_EQ(p.aggregation.unet.widths, (std::vector<int64_t>{16, 32, 64}));
   EXPECT_EQ(p.aggregation.unet.norm, Norm::Batch);
-  EXPECT_EQ(p.joint.unet, p.aggregation.unet);
+  EXPECT_EQ(p.aggregation.unet.backend, Backend::Sparse);
+  EXPECT_EQ(p.aggregation.unet.site_margin, 0);
+  EXPECT_EQ(p.joint.unet.widths, p.aggregation.unet.widths);
+  EXPECT_EQ(p.joint.unet.backend, Backend::Sparse);
+  EXPECT_EQ(p.joint.unet.site_margin, 1);
   EXPECT_EQ(p.joint.grid, p.hold.grid);
 }
 
@@ -95,6 +99,9 @@ TEST(ModelConfig, PaperPresetHasTheReferenceWidths) {
   EXPECT_EQ(p.hold.point.share_planes, 8);
   EXPECT_EQ(p.push.point, p.hold.point);
   EXPECT_EQ(p.aggregation.unet.widths, (std::vector<int64_t>{32, 64, 128, 256}));
+  EXPECT_EQ(p.joint.unet.widths, p.aggregation.unet.widths);
+  EXPECT_EQ(p.aggregation.unet.backend, Backend::Sparse);
+  EXPECT_EQ(p.joint.unet.backend, Backend::Sparse);
 }
 
 TEST(ModelConfig, PresetSectionsAreIndependent) {

@@ -5,7 +5,8 @@
 //     `sites=<m> occupancy=<m / v³> sparse_s=<best> map_s=<kernel-map build> dense_s=<best> cpu_sparse_s=..`.
 //   build/bench/bench_sparse --train aggregation|joint --data x.h5 --preset configs/models/paper.yaml [--reps 2]
 //     one training step (forward, the trainer's loss, backward, AdamW) on batch 1 built from the file (steps 0→1 of
-//     episode 0), dense and sparse backends of the same preset. Prints `dense_s=.. sparse_s=.. sites=..`.
+//     episode 0), dense and sparse backends of the same preset (`--only dense|sparse`: one of them). Prints
+//     `dense_s=.. sparse_s=.. cpu_dense_s=.. cpu_sparse_s=.. occupied=..`.
 //   build/bench/bench_sparse --coverage --data x.h5 [--res 48]
 //     over every move t-1 -> t of the file: the share of H_t^gt's non-free voxels that lie on the aggregation net's
 //     sparse sites (H_{t-1}^gt not free ∪ V_{t-1} ∪ V_t, models/sparse_sites.h) for site margins 0..3, and the
@@ -109,7 +110,8 @@ int run_conv(const std::string& data, int64_t res, int64_t cin, int64_t cout, in
   return 0;
 }
 
-int run_train(const std::string& data, const std::string& net, const std::string& preset_path, int64_t reps) {
+int run_train(const std::string& data, const std::string& net, const std::string& preset_path, int64_t reps,
+              const std::string& only) {
   const models::ModelPreset preset = models::load_model_preset(preset_path);
   models::ModelConfig cfg = net == "joint" ? preset.joint : preset.aggregation;
   const int64_t v = cfg.grid.resolution;
@@ -134,6 +136,7 @@ int run_train(const std::string& data, const std::string& net, const std::string
   const std::array<double, 7> weights{0.05, 1, 1, 1, 1, 1, 1};
   double seconds[2] = {0, 0}, cpu[2] = {0, 0};
   for (int backend = 0; backend < 2; ++backend) {
+    if (only == (backend ? "dense" : "sparse")) continue;  // --only: one backend (for profiling)
     cfg.unet.backend = backend ? models::Backend::Sparse : models::Backend::Dense;
     nn::Rng rng(1);
     std::shared_ptr<models::Net> model = models::build_model(cfg, rng);
@@ -206,7 +209,7 @@ int run_coverage(const std::string& data, int64_t res) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string data, train_net, preset = "configs/models/paper.yaml";
+  std::string data, train_net, only, preset = "configs/models/paper.yaml";
   bool conv = false, coverage = false;
   int64_t res = 48, cin = 32, cout = 32, reps = 5;
   int threads = 2;
@@ -223,6 +226,7 @@ int main(int argc, char** argv) {
     else if (a == "--coverage") coverage = true;
     else if (a == "--train") train_net = value();
     else if (a == "--data") data = value();
+    else if (a == "--only") only = value();
     else if (a == "--preset") preset = value();
     else if (a == "--res") res = std::atoll(value().c_str());
     else if (a == "--cin") cin = std::atoll(value().c_str());
@@ -239,7 +243,7 @@ int main(int argc, char** argv) {
     if (data.empty()) throw std::runtime_error("bench_sparse: --data <datagen file> is required");
     if (conv) return run_conv(data, res, cin, cout, reps);
     if (coverage) return run_coverage(data, res);
-    if (train_net == "joint" || train_net == "aggregation") return run_train(data, train_net, preset, reps);
+    if (train_net == "joint" || train_net == "aggregation") return run_train(data, train_net, preset, reps, only);
     throw std::runtime_error("bench_sparse: give --conv or --train aggregation|joint");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "sfa: error: %s\n", e.what());

@@ -114,17 +114,22 @@ run_train() {
 # 3x3x3 conv 32->32 forward + backward through autograd: sparse vs sfa dense (same process) vs PyTorch dense
 # (bench/torch_conv3d.py, same layer and threads). sparse_s excludes the kernel-map build (a map serves every conv
 # of its level); map_s is printed beside it. Then one paper-preset training step of each volume net, batch 1,
-# dense vs sparse backend in the same process.
+# dense vs sparse backend in the same process. Comment lines: the aggregation / joint nets' site coverage per margin.
 run_sparse() {
   local bdir=${SFA_BENCH_BUILD_DIR:-build} dir=${SFA_SPARSE_DATA:-/tmp} res file sfa torch net
   cmake --build "$bdir" -j 2 --target sfa bench_sparse >/dev/null
   for res in 48 96; do
     file="$dir/sfa_sparse_bench_$res.h5"
+    # A file of an older dataset format (or a damaged one) is made again.
+    if [[ -f "$file" ]] && ! "$bdir"/bench/bench_sparse --coverage --data "$file" --res "$res" >/dev/null 2>&1; then
+      rm -f "$file"
+    fi
     if [[ ! -f "$file" ]]; then
       local preset=cpu-small; [[ $res == 96 ]] && preset=paper
       "$bdir"/sfa datagen --config "configs/datagen/$preset.yaml" --objects procedural:train --count 4 \
         --seed 1 --out "$file" >/dev/null
     fi
+    "$bdir"/bench/bench_sparse --coverage --data "$file" --res "$res" | sed "s/^/# sparse-sites res=$res /"
     sfa=$("$bdir"/bench/bench_sparse --conv --data "$file" --res "$res" --cin 32 --cout 32 --reps 5 \
           --threads "$THREADS" | grep '^sites=')
     torch=$(/usr/bin/python3 bench/torch_conv3d.py --res "$res" --cin 32 --cout 32 --reps 5 --threads "$THREADS" |

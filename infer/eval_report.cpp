@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
@@ -14,6 +13,7 @@
 #include "datagen/render/rgb_image.h"
 #include "infer/iou_curve_plot.h"
 #include "infer/paper_figures.h"
+#include "infer/steps_json.h"
 
 namespace sfa::infer {
 
@@ -83,19 +83,6 @@ std::string format_value(double x, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, x);
   return buf;
-}
-
-void write_atomic(const std::filesystem::path& file, const std::string& bytes) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << bytes;
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error(file.string() + ": cannot rename into place: " + ec.message());
 }
 
 }  // namespace
@@ -212,6 +199,10 @@ std::string report_markdown(const std::vector<ReportTable>& tables, const std::v
     md << "| " << method << " | " << seconds.n << " | " << format_value(seconds.mean(), 1) << " | "
        << format_value(seconds.n ? max_s : kNaN, 1) << " |\n";
   }
+  if (!context.failed.empty()) {
+    md << "\nFailed (not in the tables):\n\n";
+    for (const std::string& f : context.failed) md << "- " << f << "\n";
+  }
   for (const ReportTable& t : tables) {
     md << "\n## " << t.title << (t.unit.empty() ? "" : " (" + t.unit + ")") << (t.higher_is_better ? " ↑" : " ↓")
        << "\n\n| split | category |";
@@ -281,8 +272,8 @@ void write_report(const std::filesystem::path& dir, const std::vector<EpisodeSco
                   const ReportContext& context) {
   std::filesystem::create_directories(dir);
   const std::vector<ReportTable> tables = build_report_tables(scores, context.methods);
-  write_atomic(dir / "report.md", report_markdown(tables, scores, context));
-  write_atomic(dir / "report.csv", report_csv(tables));
+  write_text_atomic(dir / "report.md", report_markdown(tables, scores, context));
+  write_text_atomic(dir / "report.csv", report_csv(tables));
   std::vector<std::vector<double>> curves;
   for (const std::string& method : context.methods) curves.push_back(iou_curve(scores, method));
   const std::filesystem::path png = dir / "iou_steps.png", tmp = dir / "iou_steps.tmp.png";

@@ -40,6 +40,7 @@ std::vector<double> iou_curve(const std::vector<EpisodeScore>& scores, const std
 struct ReportContext {
   std::string command_line;
   std::vector<std::string> methods;
+  std::vector<std::string> failed;  // "<method> <object>: <error>" of the pairs without a result
 };
 
 std::string report_markdown(const std::vector<ReportTable>& tables, const std::vector<EpisodeScore>& scores,

@@ -62,13 +62,14 @@ double optimal_action_ratio(const std::vector<StepRecord>& steps, int movable_jo
   return static_cast<double>(optimal) / static_cast<double>(steps.size());
 }
 
-double predicted_motion(const std::vector<StepRecord>& steps, int label, const Eigen::Vector3d& axis) {
-  double total = 0;
-  for (const StepRecord& step : steps) {
-    if (step.part_label != label || step.joint_type < 0) continue;
-    total += (step.joint_axis.dot(axis) < 0 ? -1.0 : 1.0) * step.joint_amount;
-  }
-  return total;
+double mean_part_iou(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                     const std::vector<int>& part_ids) {
+  if (part_ids.empty()) return 0;
+  std::map<int, double> iou;
+  for (const PartMatch& m : match_parts(predicted, truth)) iou[m.truth_id] = m.iou;
+  double sum = 0;
+  for (int id : part_ids) sum += iou.count(id) ? iou[id] : 0.0;
+  return sum / static_cast<double>(part_ids.size());
 }
 
 EpisodeScore score_episode(const EpisodeResult& result, int chamfer_samples) {
@@ -82,7 +83,15 @@ EpisodeScore score_episode(const EpisodeResult& result, int chamfer_samples) {
   for (const GroundTruthPart& gt : result.truth_parts) score.movable_joints += gt.joint >= 0;
   for (bool o : optimal_actions(result.steps, score.movable_joints)) score.optimal_steps += o;
   score.optimal_action_ratio = optimal_action_ratio(result.steps, score.movable_joints);
-  for (const StepRecord& step : result.steps) score.iou_after_step.push_back(step.part_iou_after);
+  std::vector<int> part_ids;
+  for (const GroundTruthPart& gt : result.truth_parts) part_ids.push_back(gt.part_id);
+  // The curve from the per-step label volumes (t = 1..T) when the episode kept them, else the loop's own figure.
+  const bool have_step_labels = result.step_predicted_labels.size() == result.steps.size() + 1 &&
+                                result.step_truth_labels.size() == result.steps.size() + 1;
+  for (size_t t = 0; t < result.steps.size(); ++t)
+    score.iou_after_step.push_back(have_step_labels ? mean_part_iou(result.step_predicted_labels[t + 1],
+                                                                    result.step_truth_labels[t + 1], part_ids)
+                                                    : result.steps[t].part_iou_after);
 
   std::map<int, PartMatch> matches;
   for (const PartMatch& m : match_parts(result.predicted_labels, result.truth_labels)) matches[m.truth_id] = m;
@@ -111,8 +120,7 @@ EpisodeScore score_episode(const EpisodeResult& result, int chamfer_samples) {
       ps.type_correct = j.type == gt.joint_type;
       ps.axis_angle_deg = axis_angle_error_deg(j.axis, gt.axis);
       if (gt.joint_type == kRevolute) ps.axis_position_error = axis_position_error(j.pivot, j.axis, gt.pivot, gt.axis);
-      const double err = joint_state_error(j.axis, predicted_motion(result.steps, pred->label, j.axis), gt.axis,
-                                           gt.motion);
+      const double err = joint_state_error(j.axis, j.motion, gt.axis, gt.motion);
       ps.state_error = gt.joint_type == kRevolute ? err * 180.0 / M_PI : err;
     }
     score.parts.push_back(ps);

@@ -28,9 +28,9 @@ std::vector<bool> optimal_actions(const std::vector<StepRecord>& steps, int mova
 // optimal / all steps; 0 for an episode without steps.
 double optimal_action_ratio(const std::vector<StepRecord>& steps, int movable_joints);
 
-// The predicted total motion of part `label` over the episode: the sum of its step estimates, each signed
-// relative to `axis` (the part's final joint axis).
-double predicted_motion(const std::vector<StepRecord>& steps, int label, const Eigen::Vector3d& axis);
+// Mean over `part_ids` of the matched IoU (match_parts) of each GT part; a part without a match counts 0.
+double mean_part_iou(const std::vector<int32_t>& predicted, const std::vector<int32_t>& truth,
+                     const std::vector<int>& part_ids);
 
 // Everything scored for one GT part. NaN = not applicable / not available (see docs/eval.md).
 struct PartScore {
@@ -45,7 +45,7 @@ struct PartScore {
   bool type_correct = false;
   double axis_angle_deg = 0;     // NaN when no joint was found
   double axis_position_error = 0;  // revolute GT joints with a found joint; NaN otherwise
-  double state_error = 0;        // revolute: degrees, prismatic: normalised units; NaN when no joint was found
+  double state_error = 0;        // |PartJoint::motion vs GT motion|: revolute degrees, prismatic units; NaN: no joint
 };
 
 struct EpisodeScore {
@@ -54,7 +54,7 @@ struct EpisodeScore {
   int steps = 0, optimal_steps = 0, movable_joints = 0;
   double optimal_action_ratio = 0;
   double mean_part_iou = 0;              // mean IoU over all GT parts (base included)
-  std::vector<double> iou_after_step;    // StepRecord::part_iou_after, t = 1..T
+  std::vector<double> iou_after_step;    // mean GT-part IoU of H_t, t = 1..T (mean_part_iou of the step volumes)
   std::vector<PartScore> parts;          // one per GT part, ascending id
   double seconds_total = 0;
 };

@@ -5,9 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <memory>
 #include <sstream>
 #include <stdexcept>
+
+#include "infer/steps_json.h"
 
 namespace sfa::infer {
 
@@ -140,16 +141,7 @@ EpisodeScore score_from_json(const std::string& text, const std::string& file) {
 }
 
 void write_score_json(const std::filesystem::path& file, const EpisodeScore& score) {
-  const std::filesystem::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << score_to_json(score);
-    out.flush();
-    if (!out) throw std::runtime_error(tmp.string() + ": cannot write");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) throw std::runtime_error(file.string() + ": cannot rename the finished result into place: " + ec.message());
+  write_text_atomic(file, score_to_json(score));
 }
 
 EpisodeScore read_score_json(const std::filesystem::path& file) {

@@ -18,11 +18,12 @@
 #include "infer/joint_fusion.h"
 #include "infer/motion_amount.h"
 #include "infer/pipeline.h"
-#include "models/model_io.h"
 #include "models/voxel_volume.h"
+#include "tests/infer/tiny_weights.h"
 
 using namespace sfa;
 using namespace sfa::infer;
+using sfa::infer::testing::write_tiny_weights;
 
 namespace {
 
@@ -141,31 +142,6 @@ class TruthPerception : public Perception {
   int64_t v_;
   int t_ = 0;
 };
-
-// Tiny nets on the cpu-small grid (random weights): the loop runs, and its files are written, with any weights.
-std::filesystem::path write_tiny_weights(const std::filesystem::path& dir) {
-  const char* preset = R"(grid:
-  resolution: 48
-  min: [-1.5, -1.5, -1.5]
-  extent: 3.0
-hold:
-  point_transformer: {planes: [8, 16], blocks: [0, 1], strides: [1, 4], nsample: [8, 8], share_planes: 4}
-push:
-  point_transformer: {planes: [8, 16], blocks: [0, 1], strides: [1, 4], nsample: [8, 8], share_planes: 4}
-aggregation:
-  unet: {widths: [4, 8], norm: none}
-joint:
-  unet: {widths: [4, 8], norm: none}
-)";
-  const models::ModelPreset p = models::parse_model_preset(preset, "tiny preset");
-  nn::Rng rng(5);
-  std::filesystem::create_directories(dir);
-  for (const models::ModelConfig* c : {&p.hold, &p.push, &p.aggregation, &p.joint}) {
-    auto net = models::build_model(*c, rng);
-    models::save_model((dir / (std::string(models::net_kind_name(c->kind)) + ".h5")).string(), *net);
-  }
-  return dir;
-}
 
 }  // namespace
 

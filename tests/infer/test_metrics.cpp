@@ -69,13 +69,10 @@ TEST(OptimalActions, ScriptedEpisode) {
   EXPECT_DOUBLE_EQ(optimal_action_ratio({}, 2), 0.0);
 }
 
-TEST(PredictedMotion, SumsStepEstimatesSignedAgainstTheFinalAxis) {
-  std::vector<StepRecord> steps(3);
-  steps[0].part_label = 2, steps[0].joint_type = kRevolute, steps[0].joint_axis = {0, 0, 1}, steps[0].joint_amount = 0.4;
-  steps[1].part_label = 2, steps[1].joint_type = kRevolute, steps[1].joint_axis = {0, 0, -1}, steps[1].joint_amount = 0.1;
-  steps[2].part_label = 3, steps[2].joint_type = kPrismatic, steps[2].joint_axis = {1, 0, 0}, steps[2].joint_amount = 9;
-  EXPECT_NEAR(predicted_motion(steps, 2, {0, 0, 1}), 0.3, 1e-12);   // 0.4 + (−0.1)
-  EXPECT_NEAR(predicted_motion(steps, 2, {0, 0, -1}), -0.3, 1e-12);
+TEST(MeanPartIou, UnmatchedAndUnseenPartsCountZero) {
+  // Base IoU 1, part 2 IoU 0.5 (intersection 1, union 2), part 3 not in the volumes at all: (1 + 0.5 + 0) / 3.
+  EXPECT_DOUBLE_EQ(mean_part_iou({1, 1, 2, 0}, {1, 1, 2, 2}, {1, 2, 3}), 0.5);
+  EXPECT_DOUBLE_EQ(mean_part_iou({1}, {1}, {}), 0.0);
 }
 
 TEST(ScoreEpisode, HandMadeEpisode) {
@@ -100,10 +97,12 @@ TEST(ScoreEpisode, HandMadeEpisode) {
   r.model.parts[2].label = 3, r.model.parts[2].has_joint = true;
   r.model.parts[2].joint.type = kRevolute, r.model.parts[2].joint.axis = {0, 0, -1};
   r.model.parts[2].joint.pivot = {0.3, 0, 0};
+  r.model.parts[2].joint.motion = -0.4;  // about -z: +0.4 about z
   r.steps.resize(2);
   r.steps[0].moved_joints = {0}, r.steps[0].part_label = 3, r.steps[0].joint_type = kRevolute;
   r.steps[0].joint_axis = {0, 0, -1}, r.steps[0].joint_amount = -0.4, r.steps[0].part_iou_after = 0.5;
   r.steps[1].moved_joints = {0}, r.steps[1].part_iou_after = 0.7;   // moved joint 0 again: not optimal
+  // No per-step label volumes: the curve is the loop's part_iou_after.
 
   const EpisodeScore s = score_episode(r);
   EXPECT_EQ(s.movable_joints, 2);
@@ -128,5 +127,13 @@ TEST(ScoreEpisode, HandMadeEpisode) {
   EXPECT_EQ(drawer.predicted_type, kRevolute);
   EXPECT_NEAR(drawer.axis_angle_deg, 45.0, 1e-9);  // a wrong type still reports its axis error
   EXPECT_TRUE(std::isnan(drawer.axis_position_error));  // prismatic GT: no position error
-  EXPECT_NEAR(drawer.state_error, 0.2, 1e-12);    // no step estimate for label 2: predicted motion 0
+  EXPECT_NEAR(drawer.state_error, 0.2, 1e-12);    // predicted motion 0
+
+  // With per-step volumes (t = 0..T) the curve is recomputed: after step 1 only the base is right.
+  r.step_predicted_labels = {r.predicted_labels, {0, 1, 1, 0, 0, 0, 0, 0}, r.predicted_labels};
+  r.step_truth_labels = {r.truth_labels, r.truth_labels, r.truth_labels};
+  const EpisodeScore curve = score_episode(r);
+  ASSERT_EQ(curve.iou_after_step.size(), 2u);
+  EXPECT_NEAR(curve.iou_after_step[0], 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(curve.iou_after_step[1], s.mean_part_iou, 1e-12);
 }

@@ -1,0 +1,210 @@
+#include "infer/eval_job.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "datagen/episodes/object_sources.h"
+#include "infer/default_config.h"
+#include "infer/episode.h"
+#include "infer/eval_report.h"
+#include "infer/heuristic_perception.h"
+#include "infer/inference_nets.h"
+#include "infer/metrics.h"
+#include "infer/score_json.h"
+#include "infer/steps_json.h"
+
+namespace sfa::infer {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A file-name-safe object name: letters, digits, '-', '_' and '.' kept, everything else '_'.
+std::string safe_name(const std::string& id) {
+  std::string out = id;
+  for (char& c : out)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  return out.empty() ? "object" : out;
+}
+
+// The episode settings of one method (docs/eval.md "Methods"); the perception is made by make_perception.
+EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base) {
+  EpisodeOptions o = base;
+  o.policy = method == "gt-act" ? ActionPolicy::Oracle : method == "random-act" ? ActionPolicy::Random
+                                                                                 : ActionPolicy::Learned;
+  if (method == "no-history") {
+    o.pipeline.policy.zero_history = true;
+    o.pipeline.perception.zero_history = true;
+  }
+  return o;
+}
+
+std::unique_ptr<Perception> make_perception(const std::string& method, const InferenceNets& nets) {
+  if (method == "heuristic") return std::make_unique<HeuristicPerception>(nets.grid());
+  return nullptr;  // the learned one
+}
+
+std::string job_text(const EvalJob& job) {
+  std::ostringstream s;
+  s << "objects: " << job.objects << "\ncount: " << job.count << "\nseed: " << job.seed << "\nsteps: " << job.steps
+    << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string() << "\n";
+  return s.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& eval_method_names() {
+  static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic"};
+  return names;
+}
+
+std::vector<std::string> parse_eval_methods(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    const auto& known = eval_method_names();
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw std::invalid_argument("--methods: unknown method '" + name +
+                                  "' (known: sfa, gt-act, random-act, no-history, heuristic)");
+    if (std::find(out.begin(), out.end(), name) != out.end())
+      throw std::invalid_argument("--methods: '" + name + "' given twice");
+    out.push_back(name);
+  }
+  if (out.empty()) throw std::invalid_argument("--methods: no method given");
+  return out;
+}
+
+EvalSummary run_eval_job(const EvalJob& job) {
+  const std::vector<std::string> methods = job.methods.empty() ? eval_method_names() : job.methods;
+  // Unseen instances of the training categories: the test seed range, disjoint from training and validation.
+  const std::vector<datagen::EpisodeSource> sources =
+      datagen::plan_episode_sources(job.objects, job.count, job.seed, "test");
+  const InferenceNets first_nets = load_inference_nets(job.weights_dir);
+  EpisodeOptions base;
+  apply_datagen_config(job.datagen_config.empty() ? default_datagen_config()
+                                                  : datagen::load_datagen_config(job.datagen_config),
+                       base);
+  base.steps = job.steps;
+  base.quiet = true;
+
+  fs::create_directories(job.out_dir);
+  const fs::path job_file = job.out_dir / "job.json";
+  const std::string settings = job_text(job);
+  if (fs::exists(job_file)) {
+    if (read_text(job_file) != settings)
+      throw std::runtime_error(job_file.string() + ": this folder holds an eval run with other settings (" +
+                               read_text(job_file) + "); use another --out or the same options");
+  } else {
+    write_text_atomic(job_file, settings);
+  }
+  for (const std::string& m : methods) fs::create_directories(job.out_dir / "results" / m);
+
+  // Objects first (procedural ones are generated once into <out>/objects), then every (object, method) pair.
+  std::vector<datagen::ArticulatedObject> objects(sources.size());
+  for (size_t i = 0; i < sources.size(); ++i) objects[i] = datagen::materialize_object(sources[i], job.out_dir / "objects");
+  struct Pair {
+    size_t object;
+    std::string method;
+    fs::path result, failed;
+  };
+  std::vector<Pair> pairs;
+  for (size_t i = 0; i < sources.size(); ++i) {
+    char prefix[32];
+    std::snprintf(prefix, sizeof prefix, "%04zu_", sources[i].index);
+    const std::string stem = prefix + safe_name(objects[i].id);
+    for (const std::string& m : methods)
+      pairs.push_back({i, m, job.out_dir / "results" / m / (stem + ".json"), job.out_dir / "results" / m / (stem + ".failed")});
+  }
+  EvalSummary summary;
+  summary.pairs = pairs.size();
+  std::vector<size_t> pending;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (fs::exists(pairs[k].result) || fs::exists(pairs[k].failed)) ++summary.resumed;
+    else pending.push_back(k);
+  }
+
+  const int threads = std::max(1, std::min<int>(job.threads > 0 ? job.threads : omp_get_max_threads(),
+                                                 static_cast<int>(std::max<size_t>(pending.size(), 1))));
+  // One copy of the nets per thread: a forward pass keeps per-module state.
+  std::vector<InferenceNets> nets(threads, first_nets);
+  for (int t = 1; t < threads; ++t) nets[t] = load_inference_nets(job.weights_dir);
+  if (job.progress)
+    std::fprintf(stderr, "eval: %zu objects x %zu methods, %zu finished before, %d thread%s\n", sources.size(),
+                 methods.size(), summary.resumed, threads, threads == 1 ? "" : "s");
+  const auto start = Clock::now();
+  size_t done = 0;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (size_t k = 0; k < pending.size(); ++k) {
+    const Pair& p = pairs[pending[k]];
+    const datagen::ArticulatedObject& obj = objects[p.object];
+    std::string error, line;
+    try {
+      EpisodeOptions o = options_for(p.method, base);
+      o.seed = sources[p.object].episode_seed;  // the same initial state and randomness for every method
+      const InferenceNets& n = nets[omp_get_thread_num()];
+      EpisodeResult r = run_episode(obj, n, o, make_perception(p.method, n));
+      EpisodeScore s = score_episode(r);
+      s.method = p.method;
+      write_score_json(p.result, s);
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "IoU %.3f  optimal %.2f  %.1f s", s.mean_part_iou, s.optimal_action_ratio,
+                    s.seconds_total);
+      line = buf;
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+#pragma omp critical(sfa_eval_progress)
+    {
+      ++done;
+      if (!error.empty()) {
+        try {
+          write_text_atomic(p.failed, error + "\n");
+        } catch (const std::exception&) {
+        }
+        std::fprintf(stderr, "eval: [%zu/%zu] %s %s (%s) failed: %s\n", summary.resumed + done, pairs.size(),
+                     p.method.c_str(), obj.id.c_str(), obj.category.c_str(), error.c_str());
+      } else if (job.progress) {
+        std::fprintf(stderr, "eval: [%zu/%zu] %-10s %s (%s): %s\n", summary.resumed + done, pairs.size(),
+                     p.method.c_str(), obj.id.c_str(), obj.category.c_str(), line.c_str());
+      }
+      std::fflush(stderr);
+    }
+  }
+  summary.computed = pending.size();
+  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+
+  // The report from every result file, in plan order (independent of which run computed what).
+  std::vector<EpisodeScore> scores;
+  ReportContext context{job.command_line, methods, {}};
+  for (const Pair& p : pairs) {
+    if (fs::exists(p.result)) {
+      scores.push_back(read_score_json(p.result));
+    } else {
+      ++summary.failed;
+      std::string why = fs::exists(p.failed) ? read_text(p.failed) : "no result";
+      while (!why.empty() && why.back() == '\n') why.pop_back();
+      context.failed.push_back(p.method + " " + objects[p.object].id + ": " + why);
+    }
+  }
+  write_report(job.out_dir, scores, context);
+  return summary;
+}
+
+}  // namespace sfa::infer

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -18,7 +17,7 @@
 #include "infer/inference_nets.h"
 #include "infer/metrics.h"
 #include "infer/score_json.h"
-#include "infer/steps_json.h"
+#include "core/text_file.h"
 
 namespace sfa::infer {
 
@@ -27,13 +26,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A file-name-safe object name: letters, digits, '-', '_' and '.' kept, everything else '_'.
 std::string safe_name(const std::string& id) {
@@ -108,11 +100,11 @@ EvalSummary run_eval_job(const EvalJob& job) {
   const fs::path job_file = job.out_dir / "job.json";
   const std::string settings = job_text(job);
   if (fs::exists(job_file)) {
-    if (read_text(job_file) != settings)
+    if (core::read_text(job_file) != settings)
       throw std::runtime_error(job_file.string() + ": this folder holds an eval run with other settings (" +
-                               read_text(job_file) + "); use another --out or the same options");
+                               core::read_text(job_file) + "); use another --out or the same options");
   } else {
-    write_text_atomic(job_file, settings);
+    core::write_text_atomic(job_file, settings);
   }
   for (const std::string& m : methods) fs::create_directories(job.out_dir / "results" / m);
 
@@ -175,7 +167,7 @@ EvalSummary run_eval_job(const EvalJob& job) {
       ++done;
       if (!error.empty()) {
         try {
-          write_text_atomic(p.failed, error + "\n");
+          core::write_text_atomic(p.failed, error + "\n");
         } catch (const std::exception&) {
         }
         std::fprintf(stderr, "eval: [%zu/%zu] %s %s (%s) failed: %s\n", summary.resumed + done, pairs.size(),
@@ -198,7 +190,7 @@ EvalSummary run_eval_job(const EvalJob& job) {
       scores.push_back(read_score_json(p.result));
     } else {
       ++summary.failed;
-      std::string why = fs::exists(p.failed) ? read_text(p.failed) : "no result";
+      std::string why = fs::exists(p.failed) ? core::read_text(p.failed) : "no result";
       while (!why.empty() && why.back() == '\n') why.pop_back();
       context.failed.push_back(p.method + " " + objects[p.object].id + ": " + why);
     }

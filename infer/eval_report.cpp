@@ -13,7 +13,7 @@
 #include "datagen/render/rgb_image.h"
 #include "infer/iou_curve_plot.h"
 #include "infer/paper_figures.h"
-#include "infer/steps_json.h"
+#include "core/text_file.h"
 
 namespace sfa::infer {
 
@@ -272,8 +272,8 @@ void write_report(const std::filesystem::path& dir, const std::vector<EpisodeSco
                   const ReportContext& context) {
   std::filesystem::create_directories(dir);
   const std::vector<ReportTable> tables = build_report_tables(scores, context.methods);
-  write_text_atomic(dir / "report.md", report_markdown(tables, scores, context));
-  write_text_atomic(dir / "report.csv", report_csv(tables));
+  core::write_text_atomic(dir / "report.md", report_markdown(tables, scores, context));
+  core::write_text_atomic(dir / "report.csv", report_csv(tables));
   std::vector<std::vector<double>> curves;
   for (const std::string& method : context.methods) curves.push_back(iou_curve(scores, method));
   const std::filesystem::path png = dir / "iou_steps.png", tmp = dir / "iou_steps.tmp.png";

@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "infer/steps_json.h"
+#include "core/text_file.h"
 
 namespace sfa::infer {
 
@@ -141,7 +141,7 @@ EpisodeScore score_from_json(const std::string& text, const std::string& file) {
 }
 
 void write_score_json(const std::filesystem::path& file, const EpisodeScore& score) {
-  write_text_atomic(file, score_to_json(score));
+  core::write_text_atomic(file, score_to_json(score));
 }
 
 EpisodeScore read_score_json(const std::filesystem::path& file) {

@@ -54,7 +54,8 @@ std::unique_ptr<Perception> make_perception(const std::string& method, const Inf
 
 std::string job_text(const EvalJob& job) {
   std::ostringstream s;
-  s << "objects: " << job.objects << "\ncount: " << job.count << "\nseed: " << job.seed << "\nsteps: " << job.steps
+  // Not the count: object i is the same for every count, so a larger --count extends a finished run.
+  s << "objects: " << job.objects << "\nseed: " << job.seed << "\nsteps: " << job.steps
     << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string() << "\n";
   return s.str();
 }

@@ -1,11 +1,12 @@
 // A whole `sfa eval` run (docs/eval.md): every object × every method through the simulated episode of `sfa infer`
 // (infer/episode.h), scored (infer/metrics.h), one result file per object and method, then the report.
-//   <out>/job.json                          the run's parameters; a resume with other ones is refused
+//   <out>/job.json                          the run's parameters but the count; a resume with other ones is refused
 //   <out>/results/<method>/<NNNN>_<object>.json   one finished (object, method), written atomically
 //   <out>/results/<method>/<NNNN>_<object>.failed the error of one that failed (reported, not retried)
 //   <out>/objects/                          procedural objects generated for the run
 //   <out>/report.md, report.csv, iou_steps.png   rebuilt from every result file at the end
-// Running the same command again skips the finished pairs. Objects run in parallel (OpenMP threads, one
+// Running the same command again skips the finished pairs; a larger --count extends the run (object i does not
+// depend on the count). Objects run in parallel (OpenMP threads, one
 // episode per thread, each with its own copy of the nets); every episode's randomness comes from its object's
 // seed, so the scores do not depend on the thread count or on interruptions (timings do).
 #pragma once

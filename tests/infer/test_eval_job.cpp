@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/text_file.h"
 #include "infer/eval_job.h"
 #include "infer/score_json.h"
 #include "tests/infer/tiny_weights.h"
@@ -26,13 +27,6 @@ fs::path temp_dir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Every result file below `dir`, by path, with its timing zeroed (the only field that depends on the run).
@@ -78,13 +72,13 @@ TEST(EvalJob, TwoObjectsWriteEveryTableAndDoNotDependOnThreads) {
   EXPECT_EQ(s.pairs, 4u);
   EXPECT_EQ(s.computed, 4u);
   EXPECT_EQ(s.failed, 0u);
-  const std::string md = read(job.out_dir / "report.md");
+  const std::string md = sfa::core::read_text(job.out_dir / "report.md");
   EXPECT_NE(md.find("Command: `sfa eval --objects procedural:unseen --count 2`"), std::string::npos);
   for (const char* title : {"## Optimal action ratio", "## Part IoU", "## Joint type accuracy",
                             "## Revolute axis angle error", "## Chamfer distance", "## Part IoU w.r.t. steps"})
     EXPECT_NE(md.find(title), std::string::npos) << title;
   EXPECT_NE(md.find("| unseen | *mean* |"), std::string::npos);
-  EXPECT_NE(read(job.out_dir / "report.csv").find("optimal_action_ratio,unseen,mean,heuristic,"), std::string::npos);
+  EXPECT_NE(sfa::core::read_text(job.out_dir / "report.csv").find("optimal_action_ratio,unseen,mean,heuristic,"), std::string::npos);
   EXPECT_TRUE(fs::is_regular_file(job.out_dir / "iou_steps.png"));
   const auto two = results(job.out_dir);
   ASSERT_EQ(two.size(), 4u);
@@ -133,7 +127,7 @@ TEST(EvalJob, KilledRunResumesWithoutRecomputingFinishedObjects) {
   int status = 0;
   waitpid(pid, &status, 0);
   ASSERT_FALSE(first.empty()) << "no result within the deadline";
-  const std::string before = read(first);
+  const std::string before = sfa::core::read_text(first);
   const auto mtime = fs::last_write_time(first);
   size_t on_disk = 0;
   for (const auto& e : fs::recursive_directory_iterator(out / "results")) on_disk += e.path().extension() == ".json";
@@ -145,7 +139,7 @@ TEST(EvalJob, KilledRunResumesWithoutRecomputingFinishedObjects) {
   const EvalSummary s = run_eval_job(job);
   EXPECT_EQ(s.resumed, on_disk);
   EXPECT_EQ(s.computed, 4u - on_disk);
-  EXPECT_EQ(read(first), before);
+  EXPECT_EQ(sfa::core::read_text(first), before);
   EXPECT_EQ(fs::last_write_time(first), mtime);
   EXPECT_EQ(results(out).size(), 4u);
   EXPECT_TRUE(fs::is_regular_file(out / "report.md"));

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/text_file.h"
 #include "infer/eval_report.h"
 #include "infer/score_json.h"
 
@@ -36,13 +37,6 @@ fs::path temp_dir(const char* name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // The markdown row of `category` in the section whose heading starts with `title`.
@@ -108,7 +102,7 @@ TEST(EvalReport, TablesFromTwoHandMadeResults) {
   const std::vector<EpisodeScore> scores = {read_score_json(dir / "sfa.json"), read_score_json(dir / "heuristic.json")};
   ReportContext context{"sfa eval --objects procedural:train --count 1", {"sfa", "heuristic"}};
   write_report(dir, scores, context);
-  const std::string md = read(dir / "report.md"), csv = read(dir / "report.csv");
+  const std::string md = sfa::core::read_text(dir / "report.md"), csv = sfa::core::read_text(dir / "report.csv");
   EXPECT_NE(md.find("Command: `sfa eval --objects procedural:train --count 1`"), std::string::npos);
   // Higher is better: sfa's 80 % in bold; the paper's SfA figure for Safe (tab:action) beside it.
   EXPECT_EQ(table_row(md, "Optimal action ratio", "Safe"), "| train | Safe | **80.0** | 40.0 | 95.0 |");

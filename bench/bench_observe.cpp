@@ -117,7 +117,7 @@ struct StepTimes {
 
 // One datagen observation: a different joint state and camera jitter every step, as in datagen episodes.
 StepTimes observe_step(const ArticulatedObject& obj, const CameraRigConfig& rig, const ObservationConfig& config,
-                       const VoxelGridSpec& grid, int s) {
+                       const core::VoxelGrid& grid, int s) {
   StepTimes out;
   std::vector<double> q = rest_state(obj);
   const std::vector<int> movable = obj.movable_joints();
@@ -194,7 +194,7 @@ int main(int argc, char** argv) try {
   rig.num_cameras = views;
   rig.width = rig.height = res;
   ObservationConfig config;
-  VoxelGridSpec grid;
+  core::VoxelGrid grid;
   grid.resolution = voxels;
   for (int s = 0; s < 3; ++s) observe_step(obj, rig, config, grid, 1000 + s);  // warm-up
 

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "datagen/procedural/categories.h"
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
 #include "infer/iou_curve_plot.h"
 #include "infer/paper_figures.h"
 #include "core/text_file.h"
@@ -277,7 +277,7 @@ void write_report(const std::filesystem::path& dir, const std::vector<EpisodeSco
   std::vector<std::vector<double>> curves;
   for (const std::string& method : context.methods) curves.push_back(iou_curve(scores, method));
   const std::filesystem::path png = dir / "iou_steps.png", tmp = dir / "iou_steps.tmp.png";
-  datagen::write_png(plot_iou_curves(curves), tmp);
+  core::write_png(tmp, plot_iou_curves(curves));
   std::filesystem::rename(tmp, png);
 }
 

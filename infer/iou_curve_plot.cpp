@@ -17,7 +17,7 @@ const Named kColours[] = {{"blue", {0.12f, 0.47f, 0.71f}},  {"orange", {1.0f, 0.
 constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 
 // A line of width ~3 px by stepping along its longer extent.
-void draw_line(datagen::RgbImage& img, double x0, double y0, double x1, double y1, const Eigen::Vector3f& c,
+void draw_line(core::Image& img, double x0, double y0, double x1, double y1, const Eigen::Vector3f& c,
                int half_width) {
   const int n = static_cast<int>(std::ceil(std::max(std::abs(x1 - x0), std::abs(y1 - y0)))) + 1;
   for (int i = 0; i <= n; ++i) {
@@ -34,8 +34,8 @@ void draw_line(datagen::RgbImage& img, double x0, double y0, double x1, double y
 Eigen::Vector3f curve_colour(int k) { return kColours[k % kNumColours].rgb; }
 const char* curve_colour_name(int k) { return kColours[k % kNumColours].name; }
 
-datagen::RgbImage plot_iou_curves(const std::vector<std::vector<double>>& curves, int width, int height) {
-  datagen::RgbImage img(width, height, Eigen::Vector3f::Ones());
+core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int width, int height) {
+  core::Image img(width, height, Eigen::Vector3f::Ones());
   const int left = 40, right = 20, top = 20, bottom = 40;
   size_t steps = 1;
   for (const auto& c : curves) steps = std::max(steps, c.size());

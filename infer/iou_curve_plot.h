@@ -4,12 +4,12 @@
 #pragma once
 #include <vector>
 
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
 
 namespace sfa::infer {
 
 // curves[k][t - 1] = IoU after step t of method k; non-finite points are skipped.
-datagen::RgbImage plot_iou_curves(const std::vector<std::vector<double>>& curves, int width = 640, int height = 400);
+core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int width = 640, int height = 400);
 Eigen::Vector3f curve_colour(int k);
 const char* curve_colour_name(int k);  // "blue", "orange", ...
 

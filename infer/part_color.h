@@ -3,7 +3,8 @@
 #pragma once
 #include <Eigen/Core>
 
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
+#include "datagen/render/link_color.h"
 
 namespace sfa::infer {
 

@@ -17,7 +17,6 @@
 namespace sfa::infer {
 namespace {
 
-using datagen::RgbImage;
 using Colour = Eigen::Vector3f;
 
 const Colour kWhite(1, 1, 1), kBlack(0, 0, 0), kFrame(0.82f, 0.82f, 0.82f), kText(0.1f, 0.1f, 0.1f);
@@ -32,11 +31,11 @@ datagen::Camera result_camera(int size) {
                           datagen::CameraIntrinsics::from_fov(size, size, 50.0));
 }
 
-void put(RgbImage& img, int u, int v, const Colour& c) {
+void put(core::Image& img, int u, int v, const Colour& c) {
   if (u >= 0 && v >= 0 && u < img.width && v < img.height) img.set(u, v, c);
 }
 
-void disk(RgbImage& img, const Eigen::Vector2f& centre, float radius, const Colour& c) {
+void disk(core::Image& img, const Eigen::Vector2f& centre, float radius, const Colour& c) {
   const int r = static_cast<int>(std::ceil(radius));
   for (int dv = -r; dv <= r; ++dv)
     for (int du = -r; du <= r; ++du)
@@ -44,13 +43,13 @@ void disk(RgbImage& img, const Eigen::Vector2f& centre, float radius, const Colo
         put(img, static_cast<int>(std::floor(centre.x())) + du, static_cast<int>(std::floor(centre.y())) + dv, c);
 }
 
-void line(RgbImage& img, const Eigen::Vector2f& a, const Eigen::Vector2f& b, float width, const Colour& c) {
+void line(core::Image& img, const Eigen::Vector2f& a, const Eigen::Vector2f& b, float width, const Colour& c) {
   const float length = (b - a).norm();
   const int steps = std::max(1, static_cast<int>(std::ceil(length * 2)));
   for (int s = 0; s <= steps; ++s) disk(img, a + (b - a) * (static_cast<float>(s) / steps), width / 2, c);
 }
 
-void triangle(RgbImage& img, const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c,
+void triangle(core::Image& img, const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& c,
               const Colour& colour) {
   auto edge = [](const Eigen::Vector2f& p, const Eigen::Vector2f& q, const Eigen::Vector2f& x) {
     return (q.x() - p.x()) * (x.y() - p.y()) - (q.y() - p.y()) * (x.x() - p.x());
@@ -71,7 +70,7 @@ void triangle(RgbImage& img, const Eigen::Vector2f& a, const Eigen::Vector2f& b,
 
 // stb_easy_font builds each glyph from axis-aligned quads; they are filled at `scale` pixels per font unit.
 // Returns the width drawn.
-int text(RgbImage& img, int x, int y, const std::string& s, float scale, const Colour& c) {
+int text(core::Image& img, int x, int y, const std::string& s, float scale, const Colour& c) {
   std::vector<char> str(s.begin(), s.end());
   str.push_back('\0');
   std::vector<char> buffer(s.size() * 300 + 64);
@@ -112,7 +111,7 @@ std::string part_name(int label) { return label == 1 ? "base" : label == 0 ? "fr
 
 // The edges of the object's normalised cube [-1, 1]^3 in light grey, under everything else, for scale and
 // orientation.
-void draw_unit_cube(RgbImage& tile, const datagen::Camera& camera) {
+void draw_unit_cube(core::Image& tile, const datagen::Camera& camera) {
   const Colour grey(0.86f, 0.86f, 0.86f);
   for (int a = 0; a < 8; ++a)
     for (int axis = 0; axis < 3; ++axis) {
@@ -124,7 +123,7 @@ void draw_unit_cube(RgbImage& tile, const datagen::Camera& camera) {
 }
 
 // The observed cloud, splatted with a z-buffer and shaded by the normal against the view direction.
-void draw_cloud(RgbImage& tile, const datagen::Camera& camera, const ResultPanelStep& step) {
+void draw_cloud(core::Image& tile, const datagen::Camera& camera, const ResultPanelStep& step) {
   const size_t n = step.labels.size();
   std::vector<float> depth(static_cast<size_t>(tile.width) * tile.height, std::numeric_limits<float>::infinity());
   const Eigen::Vector3f eye = camera.position().cast<float>();
@@ -152,7 +151,7 @@ void draw_cloud(RgbImage& tile, const datagen::Camera& camera, const ResultPanel
   }
 }
 
-void draw_hold_and_push(RgbImage& tile, const datagen::Camera& camera, const ResultPanelStep& step) {
+void draw_hold_and_push(core::Image& tile, const datagen::Camera& camera, const ResultPanelStep& step) {
   const float s = tile.width / 360.0f;
   if (step.push_direction.allFinite() && step.push_direction.norm() > 0 && step.push_point.allFinite()) {
     const Eigen::Vector3f dir = step.push_direction.normalized();
@@ -186,7 +185,7 @@ Eigen::Vector3d axis_anchor(const ModelPart& part) {
   return (0.5f * (lo + hi)).cast<double>();
 }
 
-void draw_model(RgbImage& tile, const datagen::Camera& camera, const ArticulatedModel& model) {
+void draw_model(core::Image& tile, const datagen::Camera& camera, const ArticulatedModel& model) {
   datagen::TriangleSoup soup;
   for (size_t p = 0; p < model.parts.size(); ++p) {
     const TriangleMesh& mesh = model.parts[p].mesh;
@@ -231,7 +230,7 @@ struct LegendEntry {
   std::string name;
 };
 
-void draw_legend(RgbImage& img, int x0, int y0, int width, const std::vector<LegendEntry>& entries) {
+void draw_legend(core::Image& img, int x0, int y0, int width, const std::vector<LegendEntry>& entries) {
   int x = x0 + 6, y = y0 + 6;
   const float scale = 1.5f;
   for (const LegendEntry& e : entries) {
@@ -266,7 +265,7 @@ void draw_legend(RgbImage& img, int x0, int y0, int width, const std::vector<Leg
   }
 }
 
-void draw_panel_frame(RgbImage& img, const ResultLayout& layout, int p, const std::string& title) {
+void draw_panel_frame(core::Image& img, const ResultLayout& layout, int p, const std::string& title) {
   const Eigen::Vector2i o = layout.panel_origin(p);
   for (int v = 0; v < layout.panel_height(); ++v)
     for (int u = 0; u < layout.panel_width(); ++u) put(img, o.x() + u, o.y() + v, kWhite);
@@ -289,7 +288,7 @@ ResultLayout result_layout(int num_steps, const ResultImageConfig& config) {
   return layout;
 }
 
-RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const ArticulatedModel& model,
+core::Image render_result_image(const std::vector<ResultPanelStep>& steps, const ArticulatedModel& model,
                              const ResultImageConfig& config) {
   for (size_t t = 0; t < steps.size(); ++t)
     if (steps[t].points.size() != 9 * steps[t].labels.size())
@@ -297,14 +296,14 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
                                   std::to_string(steps[t].points.size()) + " point values for " +
                                   std::to_string(steps[t].labels.size()) + " labels (expected 9 per point)");
   const ResultLayout layout = result_layout(static_cast<int>(steps.size()), config);
-  RgbImage img(layout.width(), layout.height(), kFrame);
+  core::Image img(layout.width(), layout.height(), kFrame);
   const datagen::Camera camera = result_camera(layout.panel_size);
 
   for (size_t t = 0; t < steps.size(); ++t) {
     const ResultPanelStep& step = steps[t];
     const int p = static_cast<int>(t);
     draw_panel_frame(img, layout, p, step.title.empty() ? "step " + std::to_string(t + 1) : step.title);
-    RgbImage tile(layout.panel_size, layout.panel_size, kWhite);
+    core::Image tile(layout.panel_size, layout.panel_size, kWhite);
     draw_unit_cube(tile, camera);
     draw_cloud(tile, camera, step);
     draw_hold_and_push(tile, camera, step);
@@ -320,7 +319,7 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
 
   const int p = static_cast<int>(steps.size());
   draw_panel_frame(img, layout, p, model.object_id.empty() ? "model" : "model: " + model.object_id);
-  RgbImage tile(layout.panel_size, layout.panel_size, kWhite);
+  core::Image tile(layout.panel_size, layout.panel_size, kWhite);
   draw_unit_cube(tile, camera);
   draw_model(tile, camera, model);
   const Eigen::Vector2i o = layout.panel_origin(p);
@@ -338,9 +337,9 @@ RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const Ar
 
 void write_result_png(const std::filesystem::path& file, const std::vector<ResultPanelStep>& steps,
                       const ArticulatedModel& model, const ResultImageConfig& config) {
-  const RgbImage img = render_result_image(steps, model, config);
+  const core::Image img = render_result_image(steps, model, config);
   const std::filesystem::path tmp = file.string() + ".tmp";
-  datagen::write_png(img, tmp);
+  core::write_png(tmp, img);
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec) throw std::runtime_error(file.string() + ": cannot rename the temp file into place: " + ec.message());

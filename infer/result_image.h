@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
 #include "infer/articulated_model.h"
 
 namespace sfa::infer {
@@ -31,7 +31,7 @@ struct ResultImageConfig {
 
 // The picture in memory. Throws std::invalid_argument when points.size() != 9 * labels.size() for a step or
 // panel_size < 64.
-datagen::RgbImage render_result_image(const std::vector<ResultPanelStep>& steps, const ArticulatedModel& model,
+core::Image render_result_image(const std::vector<ResultPanelStep>& steps, const ArticulatedModel& model,
                                       const ResultImageConfig& config = {});
 
 // render_result_image written as PNG atomically (temp file + rename); throws std::runtime_error naming the file

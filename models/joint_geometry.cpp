@@ -90,7 +90,6 @@ std::optional<Vec3> pivot_from_distances(const std::vector<Vec3>& centres, const
 JointEstimate estimate_joint(const float* output, const float* mask, const VoxelGrid& grid) {
   JointEstimate e;
   const int64_t v = grid.resolution, vol = v * v * v;
-  const float size = grid.voxel_size();
   double prob = 0;
   Vec3 axis{0, 0, 0};
   std::vector<Vec3> centres;
@@ -103,7 +102,7 @@ JointEstimate estimate_joint(const float* output, const float* mask, const Voxel
     if (n > 1e-12)
       for (int k = 0; k < 3; ++k) axis[k] += a[k] / n;
     const int64_t i = x / (v * v), j = (x / v) % v, k = x % v;
-    centres.push_back({grid.min[0] + (i + 0.5) * size, grid.min[1] + (j + 0.5) * size, grid.min[2] + (k + 0.5) * size});
+    centres.push_back(grid.centre_double(i, j, k));
     distances.push_back(output[4 * vol + x]);
   }
   e.voxels = static_cast<int64_t>(centres.size());

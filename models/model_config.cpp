@@ -3,11 +3,10 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
 #include <stdexcept>
-#include <type_traits>
+
+#include "core/text_file.h"
+#include "core/yaml_section.h"
 
 namespace sfa::models {
 
@@ -36,110 +35,7 @@ namespace {
 
 constexpr NetKind kAllKinds[] = {NetKind::Hold, NetKind::Push, NetKind::Aggregation, NetKind::Joint};
 
-[[noreturn]] void fail_at(const std::string& source, const std::string& key, const YAML::Node& at,
-                          const std::string& what) {
-  std::string line;
-  if (at && at.Mark().line >= 0) line = " (line " + std::to_string(at.Mark().line + 1) + ")";
-  throw std::runtime_error(source + ": key '" + key + "'" + line + ": " + what);
-}
-
-// One YAML mapping: typed getters record which keys were read; `finish` rejects every other key.
-class Section {
- public:
-  Section(const YAML::Node& node, std::string prefix, std::string source)
-      : node_(node), prefix_(std::move(prefix)), source_(std::move(source)) {
-    if (node_ && !node_.IsNull() && !node_.IsMap())
-      fail_at(source_, prefix_.empty() ? "<root>" : prefix_, node_, "must be a mapping");
-  }
-
-  bool has(const std::string& key) const { return node_ && node_.IsMap() && node_[key]; }
-  YAML::Node at(const std::string& key) const { return has(key) ? node_[key] : YAML::Node(); }
-
-  template <class T>
-  void get(const std::string& key, T& value) {
-    used_.insert(key);
-    if (!has(key)) return;
-    const YAML::Node v = node_[key];
-    if (!v.IsScalar()) fail(key, v, std::string("expected ") + type_name<T>() + ", got a list or mapping");
-    value = scalar<T>(v, key);
-  }
-
-  template <class T>
-  void get_list(const std::string& key, std::vector<T>& value, size_t exact_size = 0) {
-    used_.insert(key);
-    if (!has(key)) return;
-    const YAML::Node v = node_[key];
-    const std::string want = std::string("expected a non-empty list of ") + type_name<T>() + "s";
-    if (!v.IsSequence() || v.size() == 0) fail(key, v, want);
-    if (exact_size && v.size() != exact_size)
-      fail(key, v, "expected " + std::to_string(exact_size) + " values, got " + std::to_string(v.size()));
-    std::vector<T> out;
-    for (const YAML::Node& x : v) {
-      if (!x.IsScalar()) fail(key, x, want);
-      out.push_back(scalar<T>(x, key));
-    }
-    value = std::move(out);
-  }
-
-  Section child(const std::string& key) {
-    used_.insert(key);
-    return Section(has(key) ? node_[key] : YAML::Node(), path(key), source_);
-  }
-
-  void require(const std::string& key) const {
-    if (!has(key)) fail_at(source_, path(key), node_, "missing");
-  }
-
-  void finish() const {
-    if (!node_ || !node_.IsMap()) return;
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!used_.count(key)) fail(key, kv.first, "unknown key");
-    }
-  }
-
-  [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& what) const {
-    fail_at(source_, path(key), at, what);
-  }
-  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-  const std::string& source() const { return source_; }
-
- private:
-  template <class T>
-  static const char* type_name() {
-    if constexpr (std::is_same_v<T, int64_t>) return "integer";
-    else if constexpr (std::is_same_v<T, std::string>) return "string";
-    else return "number";
-  }
-  template <class T>
-  T scalar(const YAML::Node& v, const std::string& key) const {
-    try {
-      if constexpr (std::is_same_v<T, float>) {
-        const double d = v.as<double>();
-        if (!std::isfinite(d)) throw YAML::Exception(v.Mark(), "");
-        return static_cast<float>(d);
-      } else {
-        return v.as<T>();
-      }
-    } catch (const YAML::Exception&) {
-      fail(key, v, std::string("expected a finite ") + type_name<T>() + ", got '" + v.Scalar() + "'");
-    }
-  }
-
-  YAML::Node node_;
-  std::string prefix_, source_;
-  std::set<std::string> used_;
-};
-
-YAML::Node parse_yaml(const std::string& text, const std::string& source) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": not valid YAML: " + e.what());
-  }
-}
-
-VoxelGrid parse_grid(Section s) {
+VoxelGrid parse_grid(core::YamlSection s) {
   VoxelGrid g;
   s.get("resolution", g.resolution);
   std::vector<float> min(g.min.begin(), g.min.end());
@@ -150,7 +46,7 @@ VoxelGrid parse_grid(Section s) {
   return g;
 }
 
-PointBackboneConfig parse_point(Section s) {
+PointBackboneConfig parse_point(core::YamlSection s) {
   PointBackboneConfig c;
   s.get_list("planes", c.planes);
   s.get_list("blocks", c.blocks);
@@ -161,7 +57,7 @@ PointBackboneConfig parse_point(Section s) {
   return c;
 }
 
-UNetBackboneConfig parse_unet(Section s) {
+UNetBackboneConfig parse_unet(core::YamlSection s) {
   UNetBackboneConfig c;
   s.get_list("widths", c.widths);
   std::string norm = norm_name(c.norm);
@@ -169,13 +65,13 @@ UNetBackboneConfig parse_unet(Section s) {
   if (norm == "batch") c.norm = Norm::Batch;
   else if (norm == "group") c.norm = Norm::Group;
   else if (norm == "none") c.norm = Norm::None;
-  else s.fail("norm", s.at("norm"), "expected one of batch, group, none, got '" + norm + "'");
+  else s.fail("norm", "expected one of batch, group, none, got '" + norm + "'");
   s.get("groups", c.groups);
   std::string backend = backend_name(c.backend);
   s.get("backend", backend);
   if (backend == "dense") c.backend = Backend::Dense;
   else if (backend == "sparse") c.backend = Backend::Sparse;
-  else s.fail("backend", s.at("backend"), "expected one of dense, sparse, got '" + backend + "'");
+  else s.fail("backend", "expected one of dense, sparse, got '" + backend + "'");
   s.get("site_margin", c.site_margin);
   s.finish();
   return c;
@@ -183,7 +79,7 @@ UNetBackboneConfig parse_unet(Section s) {
 
 // The backbone section of one net (`prefix` is its dotted path, for messages); keys of the other backbone are
 // unknown keys.
-void parse_backbone(Section& s, ModelConfig& c) {
+void parse_backbone(core::YamlSection& s, ModelConfig& c) {
   if (c.uses_point_backbone()) {
     s.require("point_transformer");
     c.point = parse_point(s.child("point_transformer"));
@@ -193,10 +89,10 @@ void parse_backbone(Section& s, ModelConfig& c) {
   }
 }
 
-NetKind parse_kind(const std::string& name, const Section& s) {
+NetKind parse_kind(const std::string& name, const core::YamlSection& s) {
   for (NetKind k : kAllKinds)
     if (name == net_kind_name(k)) return k;
-  s.fail("net", s.at("net"), "expected one of hold, push, aggregation, joint, got '" + name + "'");
+  s.fail("net", "expected one of hold, push, aggregation, joint, got '" + name + "'");
 }
 
 void emit_list(YAML::Emitter& out, const std::vector<int64_t>& v) {
@@ -307,9 +203,8 @@ const ModelConfig& ModelPreset::get(NetKind kind) const {
 }
 
 ModelConfig parse_model_config(const std::string& text, const std::string& source) {
-  const YAML::Node root = parse_yaml(text, source);
-  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty model config");
-  Section s(root, "", source);
+  const YAML::Node root = core::parse_yaml(text, source);
+  core::YamlSection s(root, "", source);
   s.require("net");
   std::string name;
   s.get("net", name);
@@ -324,9 +219,8 @@ ModelConfig parse_model_config(const std::string& text, const std::string& sourc
 }
 
 ModelPreset parse_model_preset(const std::string& text, const std::string& source) {
-  const YAML::Node root = parse_yaml(text, source);
-  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty model preset");
-  Section s(root, "", source);
+  const YAML::Node root = core::parse_yaml(text, source);
+  core::YamlSection s(root, "", source);
   s.require("grid");
   const VoxelGrid grid = parse_grid(s.child("grid"));
   ModelPreset preset;
@@ -334,7 +228,7 @@ ModelPreset parse_model_preset(const std::string& text, const std::string& sourc
   for (NetKind kind : kAllKinds) {
     const std::string key = net_kind_name(kind);
     s.require(key);
-    Section net = s.child(key);
+    core::YamlSection net = s.child(key);
     ModelConfig c;
     c.kind = kind;
     c.grid = grid;
@@ -354,12 +248,6 @@ ModelPreset parse_model_preset(const std::string& text, const std::string& sourc
   return preset;
 }
 
-ModelPreset load_model_preset(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open model preset");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_model_preset(ss.str(), path);
-}
+ModelPreset load_model_preset(const std::string& path) { return parse_model_preset(core::read_text(path), path); }
 
 }  // namespace sfa::models

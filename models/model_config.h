@@ -7,10 +7,11 @@
 // Parsing is strict: an unknown key, a wrong type or an inconsistent value throws std::runtime_error
 // "<source>: key '<dotted.key>' (line N): <what is wrong>", before any model is built.
 #pragma once
-#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "core/voxel_grid.h"
 
 namespace sfa::models {
 
@@ -26,16 +27,8 @@ inline constexpr int64_t kJointOutputChannels = 5;  // type logit, axis (3), rev
 enum class NetKind { Hold, Push, Aggregation, Joint };
 const char* net_kind_name(NetKind kind);  // "hold", "push", "aggregation", "joint"
 
-// The world box of the voxel grid, SPEC §2: [min, min + extent]^3 at `resolution` voxels per axis.
-struct VoxelGrid {
-  std::array<float, 3> min{-1.5f, -1.5f, -1.5f};
-  float extent = 3.0f;
-  int64_t resolution = 48;  // v
-  float voxel_size() const { return extent / static_cast<float>(resolution); }
-  bool operator==(const VoxelGrid& o) const {
-    return min == o.min && extent == o.extent && resolution == o.resolution;
-  }
-};
+// The voxel grid of a net's input (SPEC §2): the one convention of core/voxel_grid.h.
+using core::VoxelGrid;
 
 // Point Transformer backbone of hold/push (nn::PointTransformerConfig without the channel counts, which the
 // net kind fixes). `blocks` counts the PointTransformerBlocks after each TransitionDown: the reference's

@@ -3,7 +3,7 @@
 // takes it: positions p = xyz [n, 3] and features x = [normal, rgb, H, (distance)] [n, 13 | 14]. Several clouds
 // become one batch with their offsets.
 //
-// Voxel of a point (SPEC §2, the same float arithmetic as datagen's VoxelGridSpec::locate):
+// Voxel of a point (SPEC §2, the float arithmetic of core::VoxelGrid::locate):
 // idx_a = floor((p_a - min_a) / size), size = extent / v, linear index (i * v + j) * v + k (i along x).
 #pragma once
 #include <array>

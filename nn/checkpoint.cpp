@@ -10,20 +10,13 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/h5_file.h"
+
 namespace sfa::nn {
 
 namespace {
 
 constexpr const char* kFormat = "sfa-checkpoint";
-
-// HDF5 prints its error stack to stderr by default; we report through exceptions instead.
-void quiet_hdf5() {
-  static const bool done = [] {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-    return true;
-  }();
-  (void)done;
-}
 
 // The most specific message on HDF5's current error stack ("truncated file: eof = ...", ...).
 std::string hdf5_detail() {
@@ -43,32 +36,11 @@ std::string hdf5_detail() {
   throw std::runtime_error("checkpoint " + path + ": " + what + hdf5_detail());
 }
 
-// Owns an HDF5 id and closes it with the matching H5?close.
-class H5Id {
- public:
-  H5Id(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
-  ~H5Id() {
-    if (id_ >= 0) close_(id_);
-  }
-  H5Id(const H5Id&) = delete;
-  H5Id& operator=(const H5Id&) = delete;
-  H5Id(H5Id&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
-  hid_t get() const { return id_; }
-  bool ok() const { return id_ >= 0; }
-  void close(const std::string& path, const char* what) {
-    const hid_t id = id_;
-    id_ = -1;
-    if (close_(id) < 0) fail(path, what);
-  }
+using core::h5::Handle;
 
- private:
-  hid_t id_;
-  herr_t (*close_)(hid_t);
-};
-
-H5Id checked(hid_t id, herr_t (*close)(hid_t), const std::string& path, const std::string& what) {
+Handle checked(hid_t id, herr_t (*close)(hid_t), const std::string& path, const std::string& what) {
   if (id < 0) fail(path, what);
-  return H5Id(id, close);
+  return Handle(id, close);
 }
 
 hid_t file_type(DType d) {
@@ -95,51 +67,51 @@ void* raw(const Tensor& t) {
 // ---- attributes -------------------------------------------------------------------------------------------
 
 void write_string_attr(hid_t obj, const char* name, const std::string& value, const std::string& path) {
-  H5Id type = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
-  H5Tset_size(type.get(), std::max<size_t>(value.size(), 1));
-  H5Tset_strpad(type.get(), H5T_STR_NULLPAD);
-  H5Id space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
-  H5Id attr = checked(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
+  Handle type = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
+  H5Tset_size(type.id(), std::max<size_t>(value.size(), 1));
+  H5Tset_strpad(type.id(), H5T_STR_NULLPAD);
+  Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
+  Handle attr = checked(H5Acreate2(obj, name, type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
                       std::string("cannot create attribute ") + name);
   const std::string stored = value.empty() ? std::string(1, '\0') : value;
-  if (H5Awrite(attr.get(), type.get(), stored.data()) < 0) fail(path, std::string("cannot write attribute ") + name);
+  if (H5Awrite(attr.id(), type.id(), stored.data()) < 0) fail(path, std::string("cannot write attribute ") + name);
 }
 
 template <class T>
 void write_scalar_attr(hid_t obj, const char* name, T value, hid_t ftype, hid_t mtype, const std::string& path) {
-  H5Id space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
-  H5Id attr = checked(H5Acreate2(obj, name, ftype, space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
+  Handle space = checked(H5Screate(H5S_SCALAR), H5Sclose, path, "dataspace");
+  Handle attr = checked(H5Acreate2(obj, name, ftype, space.id(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose, path,
                       std::string("cannot create attribute ") + name);
-  if (H5Awrite(attr.get(), mtype, &value) < 0) fail(path, std::string("cannot write attribute ") + name);
+  if (H5Awrite(attr.id(), mtype, &value) < 0) fail(path, std::string("cannot write attribute ") + name);
 }
 
 bool has_attr(hid_t obj, const char* name) { return H5Aexists(obj, name) > 0; }
 
 // Fixed-length (ours) or variable-length (h5py's default) string attribute.
 std::string read_string_attr(hid_t obj, const char* name, const std::string& path) {
-  H5Id attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
-  H5Id type = checked(H5Aget_type(attr.get()), H5Tclose, path, std::string("attribute ") + name);
-  if (H5Tget_class(type.get()) != H5T_STRING) fail(path, std::string("attribute ") + name + " is not a string");
-  if (H5Tis_variable_str(type.get()) > 0) {
-    H5Id mtype = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
-    H5Tset_size(mtype.get(), H5T_VARIABLE);
+  Handle attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
+  Handle type = checked(H5Aget_type(attr.id()), H5Tclose, path, std::string("attribute ") + name);
+  if (H5Tget_class(type.id()) != H5T_STRING) fail(path, std::string("attribute ") + name + " is not a string");
+  if (H5Tis_variable_str(type.id()) > 0) {
+    Handle mtype = checked(H5Tcopy(H5T_C_S1), H5Tclose, path, "string type");
+    H5Tset_size(mtype.id(), H5T_VARIABLE);
     char* s = nullptr;
-    if (H5Aread(attr.get(), mtype.get(), &s) < 0) fail(path, std::string("cannot read attribute ") + name);
+    if (H5Aread(attr.id(), mtype.id(), &s) < 0) fail(path, std::string("cannot read attribute ") + name);
     std::string out = s ? s : "";
     H5free_memory(s);
     return out;
   }
-  const size_t n = H5Tget_size(type.get());
+  const size_t n = H5Tget_size(type.id());
   std::vector<char> buf(n + 1, '\0');
-  if (H5Aread(attr.get(), type.get(), buf.data()) < 0) fail(path, std::string("cannot read attribute ") + name);
+  if (H5Aread(attr.id(), type.id(), buf.data()) < 0) fail(path, std::string("cannot read attribute ") + name);
   return std::string(buf.data(), strnlen(buf.data(), n));
 }
 
 template <class T>
 T read_scalar_attr(hid_t obj, const char* name, hid_t mtype, const std::string& path) {
-  H5Id attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
+  Handle attr = checked(H5Aopen(obj, name, H5P_DEFAULT), H5Aclose, path, std::string("no attribute ") + name);
   T v{};
-  if (H5Aread(attr.get(), mtype, &v) < 0) fail(path, std::string("cannot read attribute ") + name + " as a number");
+  if (H5Aread(attr.id(), mtype, &v) < 0) fail(path, std::string("cannot read attribute ") + name + " as a number");
   return v;
 }
 
@@ -149,19 +121,19 @@ void write_tensor(hid_t group, const std::string& name, const Tensor& t, const s
   if (name.empty() || name.find('/') != std::string::npos)
     fail(path, "tensor name '" + name + "' is empty or contains '/'");
   std::vector<hsize_t> dims(t.shape().begin(), t.shape().end());
-  H5Id space = checked(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
+  Handle space = checked(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple((int)dims.size(), dims.data(), nullptr),
                        H5Sclose, path, "dataspace for " + name);
   // One chunk per tensor with a Fletcher-32 checksum, so corrupted data is an error on reading, not silent
   // garbage (scalars and empty tensors cannot be chunked and are stored contiguously).
-  H5Id dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, "dataset properties");
+  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), H5Pclose, path, "dataset properties");
   if (!dims.empty() && t.numel() > 0) {
-    if (H5Pset_chunk(dcpl.get(), (int)dims.size(), dims.data()) < 0 || H5Pset_fletcher32(dcpl.get()) < 0)
+    if (H5Pset_chunk(dcpl.id(), (int)dims.size(), dims.data()) < 0 || H5Pset_fletcher32(dcpl.id()) < 0)
       fail(path, "cannot set up the checksum of " + name);
   }
-  H5Id ds = checked(H5Dcreate2(group, name.c_str(), file_type(t.dtype()), space.get(), H5P_DEFAULT, dcpl.get(),
+  Handle ds = checked(H5Dcreate2(group, name.c_str(), file_type(t.dtype()), space.id(), H5P_DEFAULT, dcpl.id(),
                                H5P_DEFAULT),
                     H5Dclose, path, "cannot create dataset " + name);
-  if (t.numel() > 0 && H5Dwrite(ds.get(), memory_type(t.dtype()), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
+  if (t.numel() > 0 && H5Dwrite(ds.id(), memory_type(t.dtype()), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
     fail(path, "cannot write dataset " + name);
 }
 
@@ -188,15 +160,15 @@ struct StoredInfo {
 };
 StoredInfo stored_info(hid_t ds, const std::string& path, const std::string& name) {
   StoredInfo info;
-  H5Id space = checked(H5Dget_space(ds), H5Sclose, path, "dataspace of " + name);
-  const int nd = H5Sget_simple_extent_ndims(space.get());
+  Handle space = checked(H5Dget_space(ds), H5Sclose, path, "dataspace of " + name);
+  const int nd = H5Sget_simple_extent_ndims(space.id());
   if (nd < 0) fail(path, "dataspace of " + name);
   std::vector<hsize_t> dims(nd);
-  H5Sget_simple_extent_dims(space.get(), dims.data(), nullptr);
+  H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
   info.shape.assign(dims.begin(), dims.end());
-  H5Id type = checked(H5Dget_type(ds), H5Tclose, path, "datatype of " + name);
-  const H5T_class_t cls = H5Tget_class(type.get());
-  const size_t size = H5Tget_size(type.get());
+  Handle type = checked(H5Dget_type(ds), H5Tclose, path, "datatype of " + name);
+  const H5T_class_t cls = H5Tget_class(type.id());
+  const size_t size = H5Tget_size(type.id());
   if (cls == H5T_FLOAT && size == 4) info.dtype = DType::F32;
   else if (cls == H5T_FLOAT && size == 8) info.dtype = DType::F64;
   else if (cls == H5T_INTEGER && size == 8) info.dtype = DType::I64;
@@ -207,16 +179,16 @@ StoredInfo stored_info(hid_t ds, const std::string& path, const std::string& nam
 
 // Reads every dataset of a group into new tensors (names in HDF5's name order).
 NamedTensors read_group(hid_t file, const char* gname, const std::string& path) {
-  H5Id group = checked(H5Gopen2(file, gname, H5P_DEFAULT), H5Gclose, path, std::string("no group ") + gname);
+  Handle group = checked(H5Gopen2(file, gname, H5P_DEFAULT), H5Gclose, path, std::string("no group ") + gname);
   // Tensors are stored uncompressed, so none can hold more bytes than the file: a larger declared shape is damage,
   // refused before allocating.
   hsize_t file_bytes = 0;
   if (H5Fget_filesize(file, &file_bytes) < 0) fail(path, "cannot get the file size");
   NamedTensors out;
-  for (const std::string& name : member_names(group.get(), path, gname)) {
-    H5Id ds = checked(H5Dopen2(group.get(), name.c_str(), H5P_DEFAULT), H5Dclose, path,
+  for (const std::string& name : member_names(group.id(), path, gname)) {
+    Handle ds = checked(H5Dopen2(group.id(), name.c_str(), H5P_DEFAULT), H5Dclose, path,
                       std::string("cannot open ") + gname + "/" + name + " as a dataset");
-    const StoredInfo info = stored_info(ds.get(), path, name);
+    const StoredInfo info = stored_info(ds.id(), path, name);
     if (!info.supported)
       fail(path, std::string(gname) + "/" + name + " has an unsupported datatype or rank (float32/float64/int64, ≤ 6 dims)");
     hsize_t bytes = dtype_size(info.dtype);
@@ -225,25 +197,25 @@ NamedTensors read_group(hid_t file, const char* gname, const std::string& path) 
       fail(path, std::string(gname) + "/" + name + " declares shape " + shape_str(info.shape) + ", more data than the " +
                      std::to_string(file_bytes) + "-byte file holds (damaged file?)");
     Tensor t = Tensor::empty(info.shape, info.dtype);
-    if (t.numel() > 0 && H5Dread(ds.get(), memory_type(info.dtype), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
+    if (t.numel() > 0 && H5Dread(ds.id(), memory_type(info.dtype), H5S_ALL, H5S_ALL, H5P_DEFAULT, raw(t)) < 0)
       fail(path, std::string("cannot read ") + gname + "/" + name + " (corrupted or truncated file?)");
     out.emplace_back(name, t);
   }
   return out;
 }
 
-H5Id open_checked(const std::string& path) {
-  quiet_hdf5();
+Handle open_checked(const std::string& path) {
+  core::h5::silence_errors();
   if (access(path.c_str(), R_OK) != 0) fail(path, "cannot read the file (missing or no permission)");
   const htri_t is = H5Fis_hdf5(path.c_str());
   if (is == 0) fail(path, "not an HDF5 file");
   if (is < 0) fail(path, "cannot be read as HDF5 (truncated or corrupted?)");
-  H5Id file = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
+  Handle file = checked(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), H5Fclose, path,
                       "cannot open (truncated or corrupted HDF5 file?)");
-  if (!has_attr(file.get(), "format") || read_string_attr(file.get(), "format", path) != kFormat)
+  if (!has_attr(file.id(), "format") || read_string_attr(file.id(), "format", path) != kFormat)
     fail(path, std::string("not an sfa checkpoint (no format = \"") + kFormat + "\" attribute)");
-  if (!has_attr(file.get(), "format_version")) fail(path, "has no format_version attribute");
-  const int64_t version = read_scalar_attr<int64_t>(file.get(), "format_version", H5T_NATIVE_INT64, path);
+  if (!has_attr(file.id(), "format_version")) fail(path, "has no format_version attribute");
+  const int64_t version = read_scalar_attr<int64_t>(file.id(), "format_version", H5T_NATIVE_INT64, path);
   if (version != kCheckpointFormatVersion)
     fail(path, "format_version " + std::to_string(version) + ", this build reads version " +
                    std::to_string(kCheckpointFormatVersion));
@@ -264,34 +236,34 @@ std::string describe(const Tensor& t) { return std::string(dtype_name(t.dtype())
 
 void save_checkpoint(const std::string& path, const Module& model, const CheckpointMeta& meta,
                      const Optimizer* optimizer) {
-  quiet_hdf5();
+  core::h5::silence_errors();
   const std::string tmp = path + ".tmp-" + std::to_string(getpid());
   try {
     // The HDF5 1.10 file format checksums the metadata (attributes such as config and lr, object headers),
     // as Fletcher-32 does the tensors: damage anywhere is a read error, never a silently different value.
-    H5Id fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path, "file access properties");
-    if (H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0)
+    Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, path, "file access properties");
+    if (H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST) < 0)
       fail(path, "cannot select the HDF5 1.10 file format");
-    H5Id file = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), H5Fclose, path,
+    Handle file = checked(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), H5Fclose, path,
                         "cannot create temporary file " + tmp);
-    write_string_attr(file.get(), "format", kFormat, path);
-    write_scalar_attr<int64_t>(file.get(), "format_version", kCheckpointFormatVersion, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
-    write_string_attr(file.get(), "config", meta.config, path);
-    write_scalar_attr<int64_t>(file.get(), "train_step", meta.train_step, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
+    write_string_attr(file.id(), "format", kFormat, path);
+    write_scalar_attr<int64_t>(file.id(), "format_version", kCheckpointFormatVersion, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
+    write_string_attr(file.id(), "config", meta.config, path);
+    write_scalar_attr<int64_t>(file.id(), "train_step", meta.train_step, H5T_STD_I64LE, H5T_NATIVE_INT64, path);
     {
-      H5Id g = checked(H5Gcreate2(file.get(), "model", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path, "group model");
-      for (auto& [name, t] : model.named_parameters()) write_tensor(g.get(), name, t, path);
-      for (auto& [name, t] : model.named_buffers()) write_tensor(g.get(), name, t, path);
+      Handle g = checked(H5Gcreate2(file.id(), "model", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path, "group model");
+      for (auto& [name, t] : model.named_parameters()) write_tensor(g.id(), name, t, path);
+      for (auto& [name, t] : model.named_buffers()) write_tensor(g.id(), name, t, path);
     }
     if (optimizer) {
-      H5Id g = checked(H5Gcreate2(file.get(), "optimizer", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path,
+      Handle g = checked(H5Gcreate2(file.id(), "optimizer", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose, path,
                        "group optimizer");
-      write_string_attr(g.get(), "kind", optimizer->kind(), path);
-      write_scalar_attr<double>(g.get(), "lr", optimizer->lr(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, path);
-      for (auto& [name, t] : optimizer->state()) write_tensor(g.get(), name, t, path);
+      write_string_attr(g.id(), "kind", optimizer->kind(), path);
+      write_scalar_attr<double>(g.id(), "lr", optimizer->lr(), H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, path);
+      for (auto& [name, t] : optimizer->state()) write_tensor(g.id(), name, t, path);
     }
-    if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) fail(path, "cannot flush " + tmp);
-    file.close(path, "cannot close the temporary file");
+    if (H5Fflush(file.id(), H5F_SCOPE_GLOBAL) < 0) fail(path, "cannot flush " + tmp);
+    if (!file.close()) fail(path, "cannot close the temporary file");
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
       throw std::runtime_error("checkpoint " + path + ": cannot rename " + tmp + " to it: " + std::strerror(errno));
   } catch (...) {
@@ -301,15 +273,15 @@ void save_checkpoint(const std::string& path, const Module& model, const Checkpo
 }
 
 CheckpointMeta read_checkpoint_meta(const std::string& path) {
-  H5Id file = open_checked(path);
-  return read_meta(file.get(), path);
+  Handle file = open_checked(path);
+  return read_meta(file.id(), path);
 }
 
 CheckpointMeta load_checkpoint(const std::string& path, Module& model, Optimizer* optimizer) {
-  H5Id file = open_checked(path);
-  const CheckpointMeta meta = read_meta(file.get(), path);
-  if (H5Lexists(file.get(), "model", H5P_DEFAULT) <= 0) fail(path, "has no /model group");
-  const NamedTensors stored = read_group(file.get(), "model", path);
+  Handle file = open_checked(path);
+  const CheckpointMeta meta = read_meta(file.id(), path);
+  if (H5Lexists(file.id(), "model", H5P_DEFAULT) <= 0) fail(path, "has no /model group");
+  const NamedTensors stored = read_group(file.id(), "model", path);
   std::map<std::string, const Tensor*> by_name, source;
   for (auto& [n, t] : stored) by_name[n] = source[n] = &t;
 
@@ -338,12 +310,12 @@ CheckpointMeta load_checkpoint(const std::string& path, Module& model, Optimizer
   double opt_lr = 0;
   if (optimizer) {
     if (!meta.has_optimizer) fail(path, "has no optimizer state (saved without an optimizer)");
-    H5Id g = checked(H5Gopen2(file.get(), "optimizer", H5P_DEFAULT), H5Gclose, path, "group optimizer");
-    const std::string kind = read_string_attr(g.get(), "kind", path);
+    Handle g = checked(H5Gopen2(file.id(), "optimizer", H5P_DEFAULT), H5Gclose, path, "group optimizer");
+    const std::string kind = read_string_attr(g.id(), "kind", path);
     if (kind != optimizer->kind())
       fail(path, "optimizer state is for '" + kind + "', the optimizer is '" + optimizer->kind() + "'");
-    opt_lr = read_scalar_attr<double>(g.get(), "lr", H5T_NATIVE_DOUBLE, path);
-    opt_state = read_group(file.get(), "optimizer", path);
+    opt_lr = read_scalar_attr<double>(g.id(), "lr", H5T_NATIVE_DOUBLE, path);
+    opt_state = read_group(file.id(), "optimizer", path);
   }
   // Everything is read and checked: now write into the live tensors.
   if (optimizer) {

@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/h5_file.h"
 #include "models/voxel_volume.h"
 #include "tensor/ops.h"
 #include "train/augment.h"
@@ -12,15 +13,10 @@ namespace sfa::train {
 
 namespace ds = datagen::dataset;
 
-std::mutex& hdf5_mutex() {
-  static std::mutex m;
-  return m;
-}
-
 namespace {
 
 ds::StepRecord read_step(const ds::DatasetReader& reader, int episode, int step) {
-  std::lock_guard<std::mutex> lock(hdf5_mutex());
+  std::lock_guard<std::mutex> lock(core::h5::hdf5_mutex());
   return reader.read_step(episode, step);
 }
 
@@ -139,7 +135,6 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
   std::vector<Tensor> inputs;
   std::vector<float> type(B * vol, 0.0f), axis(B * 3 * vol, 0.0f), dist(B * vol, 0.0f), part(B * vol, 0.0f),
       pivot_mask(B * vol, 0.0f);
-  const float size = spec.grid.voxel_size();
   for (int64_t s = 0; s < B; ++s) {
     nn::Rng rng = rng_of(static_cast<size_t>(s));
     const ds::StepRecord prev = read_step(reader, refs[s].episode, refs[s].step - 1);
@@ -161,8 +156,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
         truth.supervised = true;
         const uint16_t* ijk = &ht.ijk[3 * e];
         const int64_t x = (static_cast<int64_t>(ijk[0]) * v + ijk[1]) * v + ijk[2];
-        const Vec3 c{spec.grid.min[0] + (ijk[0] + 0.5) * size, spec.grid.min[1] + (ijk[1] + 0.5) * size,
-                     spec.grid.min[2] + (ijk[2] + 0.5) * size};
+        const Vec3 c = spec.grid.centre_double(ijk[0], ijk[1], ijk[2]);
         part[s * vol + x] = 1.0f;
         type[s * vol + x] = static_cast<float>(m.joint_type);
         for (int a = 0; a < 3; ++a) axis[(s * 3 + a) * vol + x] = static_cast<float>(truth.axis[a]);

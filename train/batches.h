@@ -31,10 +31,6 @@ using models::line_distance;
 using models::axis_angle_deg;
 using models::pivot_from_distances;
 
-// HDF5 is built without thread safety: every HDF5 call of the trainer (dataset reads in the loader thread,
-// checkpoint writes in the main thread) holds this lock.
-std::mutex& hdf5_mutex();
-
 struct Batch {
   virtual ~Batch() = default;
   int64_t samples = 0;

@@ -1,7 +1,7 @@
 // Background batch loading: one thread reads and assembles the batches of an epoch (HDF5 reads, decompression,
 // augmentation, densifying volumes) while the caller's threads compute on the previous ones. At most `prefetch`
 // batches wait in the queue. The thread is the only user of its DatasetReader while it runs, and its reads hold
-// hdf5_mutex() (train/batches.h) so checkpoint writes of the main thread never overlap them (HDF5 is built
+// core::h5::hdf5_mutex() so checkpoint writes of the main thread never overlap them (HDF5 is built
 // without thread safety), and it is joined before the object goes away; an exception in the thread is rethrown
 // by next().
 #pragma once

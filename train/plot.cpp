@@ -6,44 +6,21 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "train/bitmap_font.h"
-
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#define STB_IMAGE_WRITE_STATIC
-#include <stb_image_write.h>
+#include "core/bitmap_font.h"
 
 namespace sfa::train {
-
-void Image::set(int x, int y, const std::array<uint8_t, 3>& c) {
-  if (x < 0 || y < 0 || x >= width || y >= height) return;
-  uint8_t* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
-  p[0] = c[0], p[1] = c[1], p[2] = c[2];
-}
-
-std::array<uint8_t, 3> Image::get(int x, int y) const {
-  const uint8_t* p = &rgb[(static_cast<size_t>(y) * width + x) * 3];
-  return {p[0], p[1], p[2]};
-}
 
 namespace {
 
 constexpr int kScale = 2;  // font pixels per glyph pixel
-constexpr int kCharW = (kGlyphWidth + 1) * kScale, kCharH = kGlyphHeight * kScale;
-const std::array<uint8_t, 3> kBlack{0, 0, 0}, kGrid{225, 225, 225}, kAxis{90, 90, 90};
+constexpr int kCharW = (core::kGlyphWidth + 1) * kScale, kCharH = core::kGlyphHeight * kScale;
+const core::Rgb8 kBlack{0, 0, 0}, kGrid{225, 225, 225}, kAxis{90, 90, 90};
 
-void text(Image& img, int x, int y, const std::string& s, const std::array<uint8_t, 3>& c) {
-  for (size_t i = 0; i < s.size(); ++i) {
-    const auto rows = glyph_rows(s[i]);
-    for (int r = 0; r < kGlyphHeight; ++r)
-      for (int col = 0; col < kGlyphWidth; ++col)
-        if (rows[r] & (1 << (kGlyphWidth - 1 - col)))
-          for (int dy = 0; dy < kScale; ++dy)
-            for (int dx = 0; dx < kScale; ++dx)
-              img.set(x + static_cast<int>(i) * kCharW + col * kScale + dx, y + r * kScale + dy, c);
-  }
+void text(core::Image& img, int x, int y, const std::string& s, const core::Rgb8& c) {
+  core::draw_text(img, x, y, s, c, kScale);
 }
 
-void line(Image& img, int x0, int y0, int x1, int y1, const std::array<uint8_t, 3>& c, int width = 1) {
+void line(core::Image& img, int x0, int y0, int x1, int y1, const core::Rgb8& c, int width = 1) {
   const int dx = std::abs(x1 - x0), dy = -std::abs(y1 - y0), sx = x0 < x1 ? 1 : -1, sy = y0 < y1 ? 1 : -1;
   int err = dx + dy;
   for (;;) {
@@ -62,7 +39,7 @@ std::string number(double v) {
   return buf;
 }
 
-void panel(Image& img, const PlotPanel& p, int ox, int oy, int w, int h) {
+void panel(core::Image& img, const PlotPanel& p, int ox, int oy, int w, int h) {
   const int left = ox + 9 * kCharW, right = ox + w - 16, top = oy + 2 * kCharH + 16, bottom = oy + h - 2 * kCharH - 8;
   text(img, ox + 10, oy + 6, p.title, kBlack);
   double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
@@ -118,25 +95,13 @@ void panel(Image& img, const PlotPanel& p, int ox, int oy, int w, int h) {
 
 }  // namespace
 
-Image render_plot(const std::vector<PlotPanel>& panels, int pw, int ph) {
+core::Image render_plot(const std::vector<PlotPanel>& panels, int pw, int ph) {
   const int cols = panels.size() > 1 ? 2 : 1;
   const int rows = static_cast<int>((panels.size() + cols - 1) / cols);
-  Image img;
-  img.width = cols * pw;
-  img.height = std::max(1, rows) * ph;
-  img.rgb.assign(static_cast<size_t>(img.width) * img.height * 3, 255);
+  core::Image img(cols * pw, std::max(1, rows) * ph);
   for (size_t i = 0; i < panels.size(); ++i)
     panel(img, panels[i], static_cast<int>(i % cols) * pw, static_cast<int>(i / cols) * ph, pw, ph);
   return img;
-}
-
-void write_png(const std::string& path, const Image& image) {
-  const std::string tmp = path + ".tmp.png";
-  if (!stbi_write_png(tmp.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
-    throw std::runtime_error(path + ": cannot write the PNG");
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error(path + ": cannot rename the PNG into place: " + ec.message());
 }
 
 }  // namespace sfa::train

@@ -1,11 +1,14 @@
 // A tiny line plotter for the training curves (`runs/<name>/curves.png`): panels in a grid of two columns, each
 // with its own axes (y range from its data, 5 % margin), horizontal grid lines labelled with their values, the
-// x range written under the axes, a title and a legend in the series' colours. Written with stb_image_write.
+// x range written under the axes, a title and a legend in the series' colours (core::draw_text), saved with
+// core::write_png.
 #pragma once
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "core/image.h"
 
 namespace sfa::train {
 
@@ -22,16 +25,6 @@ struct PlotPanel {
   std::vector<PlotSeries> series;
 };
 
-// RGB image, row-major, 3 bytes per pixel.
-struct Image {
-  int width = 0, height = 0;
-  std::vector<uint8_t> rgb;
-  void set(int x, int y, const std::array<uint8_t, 3>& c);
-  std::array<uint8_t, 3> get(int x, int y) const;
-};
-
-Image render_plot(const std::vector<PlotPanel>& panels, int panel_width = 560, int panel_height = 340);
-// Writes atomically (temp file + rename); throws naming the file on failure.
-void write_png(const std::string& path, const Image& image);
+core::Image render_plot(const std::vector<PlotPanel>& panels, int panel_width = 560, int panel_height = 340);
 
 }  // namespace sfa::train

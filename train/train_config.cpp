@@ -1,11 +1,10 @@
 #include "train/train_config.h"
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
-#include "train/yaml_section.h"
+#include "core/text_file.h"
+#include "core/yaml_section.h"
 
 namespace sfa::train {
 
@@ -27,27 +26,21 @@ Task parse_task(const std::string& name) {
 
 namespace {
 
-void positive(YamlSection& s, const std::string& key, double v) {
+void positive(core::YamlSection& s, const std::string& key, double v) {
   if (!(v > 0)) s.fail(key, "must be > 0");
 }
-void non_negative(YamlSection& s, const std::string& key, double v) {
+void non_negative(core::YamlSection& s, const std::string& key, double v) {
   if (!(v >= 0)) s.fail(key, "must be >= 0");
 }
 
 }  // namespace
 
 TrainConfig parse_train_config(const std::string& text, const std::string& source, const std::string& base_dir) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": YAML syntax error at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
-  if (!root || root.IsNull()) throw std::runtime_error(source + ": empty config");
+  const YAML::Node root = core::parse_yaml(text, source);
   TrainConfig c;
   c.source = source;
   c.text = text;
-  YamlSection s(root, "", source);
+  core::YamlSection s(root, "", source);
 
   s.require("task");
   std::string task;
@@ -89,7 +82,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
   if (c.checkpoint_every < 1) s.fail("checkpoint_every", "must be >= 1");
 
   {
-    YamlSection o = s.child("optimizer");
+    core::YamlSection o = s.child("optimizer");
     o.get("kind", c.optimizer.kind);
     if (c.optimizer.kind != "sgd" && c.optimizer.kind != "adam" && c.optimizer.kind != "adamw")
       o.fail("kind", "must be sgd, adam or adamw, got '" + c.optimizer.kind + "'");
@@ -104,7 +97,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     o.finish();
   }
   {
-    YamlSection o = s.child("schedule");
+    core::YamlSection o = s.child("schedule");
     o.get("kind", c.schedule.kind);
     if (c.schedule.kind != "constant" && c.schedule.kind != "cosine" && c.schedule.kind != "step")
       o.fail("kind", "must be constant, cosine or step, got '" + c.schedule.kind + "'");
@@ -117,7 +110,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     o.finish();
   }
   {
-    YamlSection o = s.child("augment");
+    core::YamlSection o = s.child("augment");
     o.get("rotate_z", c.augment.rotate_z);
     o.get("jitter", c.augment.jitter);
     non_negative(o, "jitter", c.augment.jitter);
@@ -131,7 +124,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
       s.fail(task_name(other), std::string("is a setting of task ") + task_name(other) + ", this config's task is " +
                                    task_name(c.task));
   if (c.task == Task::Action) {
-    YamlSection o = s.child("action");
+    core::YamlSection o = s.child("action");
     o.get("hold_pos_weight", c.action.hold_pos_weight);
     positive(o, "hold_pos_weight", c.action.hold_pos_weight);
     o.get("push_loss_weight", c.action.push_loss_weight);
@@ -140,7 +133,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     if (c.action.top_k < 1) o.fail("top_k", "must be >= 1");
     o.finish();
   } else if (c.task == Task::Aggregation) {
-    YamlSection o = s.child("aggregation");
+    core::YamlSection o = s.child("aggregation");
     std::vector<double> w(c.aggregation.class_weights.begin(), c.aggregation.class_weights.end());
     o.get_list("class_weights", w, c.aggregation.class_weights.size());
     for (size_t i = 0; i < w.size(); ++i) {
@@ -152,7 +145,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
       o.fail("history_noise", "must be in [0, 1]");
     o.finish();
   } else {
-    YamlSection o = s.child("joint");
+    core::YamlSection o = s.child("joint");
     o.get("type_weight", c.joint.type_weight);
     non_negative(o, "type_weight", c.joint.type_weight);
     o.get("axis_weight", c.joint.axis_weight);
@@ -176,11 +169,7 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
 }
 
 TrainConfig load_train_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read the training config (missing or unreadable file)");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_train_config(ss.str(), path, std::filesystem::path(path).parent_path().string());
+  return parse_train_config(core::read_text(path), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace sfa::train

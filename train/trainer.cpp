@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "core/h5_file.h"
 #include "datagen/dataset/reader.h"
 #include "models/model_io.h"
 #include "nn/checkpoint.h"
@@ -47,7 +48,7 @@ std::unique_ptr<ds::DatasetReader> open_dataset(const std::string& flag, const s
   const ds::DatasetHeader& h = probe->header();
   const models::VoxelGrid& g = main_model(c).grid;
   if (c.task == Task::Action) return probe;
-  if (h.grid_min != g.min || h.grid_extent != g.extent)
+  if (Eigen::Vector3f(h.grid_min[0], h.grid_min[1], h.grid_min[2]) != g.min || h.grid_extent != g.extent)
     throw std::runtime_error(path + ": the dataset's voxel grid box differs from the model config's (" +
                              c.model_preset + ")");
   if (h.resolution % g.resolution != 0)
@@ -184,7 +185,7 @@ void write_curves(const std::string& log_path, const std::string& png_path, cons
     p.series = {val};
     panels.push_back(p);
   }
-  write_png(png_path, render_plot(panels));
+  core::write_png(png_path, render_plot(panels));
 }
 
 TrainResult run_training(const TrainOptions& o) {
@@ -248,7 +249,7 @@ TrainResult run_training(const TrainOptions& o) {
     nn::CheckpointMeta meta;
     meta.config = state_yaml(cfg, seed, validated);
     meta.train_step = step;
-    std::lock_guard<std::mutex> lock(hdf5_mutex());  // the loader thread may be reading the dataset
+    std::lock_guard<std::mutex> lock(core::h5::hdf5_mutex());  // the loader thread may be reading the dataset
     nn::save_checkpoint(ckpt, nets, meta, opt.get());
   };
   auto curves = [&] {

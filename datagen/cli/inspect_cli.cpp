@@ -9,7 +9,7 @@
 #include "datagen/cli/whole_number_range.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/observe/inspect_image.h"
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
 
 namespace sfa {
 namespace {
@@ -23,7 +23,7 @@ const char* joint_type_name(const datagen::Joint& j) {
 void inspect(const std::string& object_dir, const std::string& out, int size) {
   const datagen::ArticulatedObject obj = datagen::load_object(object_dir);
   const datagen::InspectImage picture = datagen::make_inspect_image(obj, size);
-  datagen::write_png(picture.image, out);
+  core::write_png(out, picture.image);
 
   std::printf("object %s (%s, %s): %zu links, %zu joints, %zu movable\n", obj.id.c_str(), obj.category.c_str(),
               obj.source.c_str(), obj.links.size(), obj.joints.size(), obj.movable_joints().size());

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "datagen/dataset/h5_file.h"
+#include "core/h5_file.h"
 #include "datagen/dataset/schema.h"
 
 namespace sfa::datagen::dataset {
@@ -33,7 +33,7 @@ class DatasetReader {
   std::string path_;
   int downsample_ = 1;
   DatasetHeader header_;
-  h5::Handle file_, episodes_;
+  core::h5::Handle file_, episodes_;
   std::vector<std::string> names_;
 };
 

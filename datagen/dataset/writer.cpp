@@ -10,19 +10,19 @@ namespace {
 std::vector<float> as_vector(const std::array<float, 3>& a) { return {a[0], a[1], a[2]}; }
 
 void write_root_attributes(hid_t file, const DatasetHeader& h) {
-  h5::write_attr(file, "format_version", static_cast<int64_t>(h.format_version));
-  h5::write_attr(file, "resolution", static_cast<int64_t>(h.resolution));
-  h5::write_attr(file, "grid_min", as_vector(h.grid_min));
-  h5::write_attr(file, "grid_extent", static_cast<double>(h.grid_extent));
-  h5::write_attr(file, "num_points", static_cast<int64_t>(h.num_points));
-  h5::write_attr(file, "num_cameras", static_cast<int64_t>(h.num_cameras));
-  h5::write_attr(file, "num_steps", static_cast<int64_t>(h.num_steps));
-  h5::write_attr(file, "num_labels", static_cast<int64_t>(kNumLabels));
-  h5::write_attr(file, "point_channels", static_cast<int64_t>(kPointChannels));
-  h5::write_attr(file, "voxel_channels", static_cast<int64_t>(kVoxelChannels));
-  h5::write_attr(file, "hold_epsilon", static_cast<double>(h.hold_epsilon));
-  h5::write_attr(file, "generator_config", h.config_yaml);
-  h5::write_attr(file, "git_revision", h.git_revision);
+  core::h5::write_attr(file, "format_version", static_cast<int64_t>(h.format_version));
+  core::h5::write_attr(file, "resolution", static_cast<int64_t>(h.resolution));
+  core::h5::write_attr(file, "grid_min", as_vector(h.grid_min));
+  core::h5::write_attr(file, "grid_extent", static_cast<double>(h.grid_extent));
+  core::h5::write_attr(file, "num_points", static_cast<int64_t>(h.num_points));
+  core::h5::write_attr(file, "num_cameras", static_cast<int64_t>(h.num_cameras));
+  core::h5::write_attr(file, "num_steps", static_cast<int64_t>(h.num_steps));
+  core::h5::write_attr(file, "num_labels", static_cast<int64_t>(kNumLabels));
+  core::h5::write_attr(file, "point_channels", static_cast<int64_t>(kPointChannels));
+  core::h5::write_attr(file, "voxel_channels", static_cast<int64_t>(kVoxelChannels));
+  core::h5::write_attr(file, "hold_epsilon", static_cast<double>(h.hold_epsilon));
+  core::h5::write_attr(file, "generator_config", h.config_yaml);
+  core::h5::write_attr(file, "git_revision", h.git_revision);
 }
 
 // Voxel indices as uint8 while they fit (v <= 256): a third of the int32 size before compression.
@@ -30,42 +30,42 @@ void write_ijk(hid_t group, const std::string& name, const SparseVolume& vol, co
   const std::vector<hsize_t> dims = {vol.size(), 3};
   if (vol.resolution <= 256) {
     std::vector<uint8_t> small(vol.ijk.begin(), vol.ijk.end());
-    h5::write_dataset(group, name, small, dims, where);
+    core::h5::write_dataset(group, name, small, dims, where);
   } else {
-    h5::write_dataset(group, name, vol.ijk, dims, where);
+    core::h5::write_dataset(group, name, vol.ijk, dims, where);
   }
 }
 
 void write_step(hid_t group, const StepRecord& s, const DatasetHeader& h, const std::string& where) {
   const hsize_t n = static_cast<hsize_t>(h.num_points);
-  h5::write_dataset(group, "points", s.points, {n, kPointChannels}, where);
-  h5::write_dataset(group, "link", s.link, {n}, where);
-  h5::write_dataset(group, "label", s.label, {n}, where);
+  core::h5::write_dataset(group, "points", s.points, {n, kPointChannels}, where);
+  core::h5::write_dataset(group, "link", s.link, {n}, where);
+  core::h5::write_dataset(group, "label", s.label, {n}, where);
   write_ijk(group, "voxel_ijk", s.voxels, where);
   // Occupancy is 1 on every stored voxel, so only the 6 mean normal / colour channels go to disk.
   std::vector<float> features(s.voxels.size() * (kVoxelChannels - 1));
   for (size_t m = 0; m < s.voxels.size(); ++m)
     for (int c = 1; c < kVoxelChannels; ++c)
       features[m * (kVoxelChannels - 1) + (c - 1)] = s.voxels.features[m * kVoxelChannels + c];
-  h5::write_dataset(group, "voxel_features", features, {s.voxels.size(), kVoxelChannels - 1}, where);
+  core::h5::write_dataset(group, "voxel_features", features, {s.voxels.size(), kVoxelChannels - 1}, where);
   write_ijk(group, "history_ijk", s.history, where);
-  h5::write_dataset(group, "history_label", s.history.labels, {s.history.size()}, where);
-  h5::write_attr(group, "has_move", static_cast<int64_t>(s.has_move ? 1 : 0));
+  core::h5::write_dataset(group, "history_label", s.history.labels, {s.history.size()}, where);
+  core::h5::write_attr(group, "has_move", static_cast<int64_t>(s.has_move ? 1 : 0));
   if (!s.has_move) return;
-  h5::write_dataset(group, "flow", s.flow, {n, 3}, where);
-  h5::write_dataset(group, "hold", s.hold, {n}, where);
-  h5::write_dataset(group, "flow_all", s.flow_all, {n, 3}, where);
+  core::h5::write_dataset(group, "flow", s.flow, {n, 3}, where);
+  core::h5::write_dataset(group, "hold", s.hold, {n}, where);
+  core::h5::write_dataset(group, "flow_all", s.flow_all, {n, 3}, where);
   const MoveRecord& m = s.move;
-  h5::write_attr(group, "move_joint", static_cast<int64_t>(m.joint));
-  h5::write_attr(group, "move_link", static_cast<int64_t>(m.link));
-  h5::write_attr(group, "move_label", static_cast<int64_t>(m.label));
-  h5::write_attr(group, "move_joint_type", static_cast<int64_t>(m.joint_type));
-  h5::write_attr(group, "move_first", static_cast<int64_t>(m.first_move ? 1 : 0));
-  h5::write_attr(group, "move_axis", as_vector(m.axis));
-  h5::write_attr(group, "move_pivot", as_vector(m.pivot));
-  h5::write_attr(group, "move_amount", m.amount);
-  h5::write_attr(group, "move_q_before", m.q_before);
-  h5::write_attr(group, "move_q_after", m.q_after);
+  core::h5::write_attr(group, "move_joint", static_cast<int64_t>(m.joint));
+  core::h5::write_attr(group, "move_link", static_cast<int64_t>(m.link));
+  core::h5::write_attr(group, "move_label", static_cast<int64_t>(m.label));
+  core::h5::write_attr(group, "move_joint_type", static_cast<int64_t>(m.joint_type));
+  core::h5::write_attr(group, "move_first", static_cast<int64_t>(m.first_move ? 1 : 0));
+  core::h5::write_attr(group, "move_axis", as_vector(m.axis));
+  core::h5::write_attr(group, "move_pivot", as_vector(m.pivot));
+  core::h5::write_attr(group, "move_amount", m.amount);
+  core::h5::write_attr(group, "move_q_before", m.q_before);
+  core::h5::write_attr(group, "move_q_after", m.q_after);
 }
 
 void check_volume(const SparseVolume& v, bool labels, const DatasetHeader& h, const std::string& where) {
@@ -122,39 +122,39 @@ DatasetWriter::DatasetWriter(const std::filesystem::path& path, const DatasetHea
     : path_(path.string()), header_(header) {
   if (header.resolution <= 0 || header.num_points <= 0 || header.num_steps <= 0 || !(header.grid_extent > 0))
     throw std::invalid_argument(path_ + ": invalid dataset header (resolution, num_points, num_steps, grid)");
-  file_ = h5::create_file(path_);
+  file_ = core::h5::create_file(path_);
   write_root_attributes(file_.id(), header_);
-  episodes_ = h5::create_group(file_.id(), "episodes", path_);
+  episodes_ = core::h5::create_group(file_.id(), "episodes", path_);
 }
 
 void DatasetWriter::add_episode(const std::string& name, const EpisodeRecord& e) {
   const std::string where = path_ + ": episode " + name;
   validate_episode(e, header_, where);
-  h5::Handle g = h5::create_group(episodes_.id(), name, path_);
-  h5::write_attr(g.id(), "object_id", e.object_id);
-  h5::write_attr(g.id(), "category", e.category);
-  h5::write_attr(g.id(), "source", e.source);
-  h5::write_attr(g.id(), "split", e.split);
-  h5::write_attr(g.id(), "seed", static_cast<int64_t>(e.seed));
-  h5::write_attr(g.id(), "num_links", static_cast<int64_t>(e.num_links));
+  core::h5::Handle g = core::h5::create_group(episodes_.id(), name, path_);
+  core::h5::write_attr(g.id(), "object_id", e.object_id);
+  core::h5::write_attr(g.id(), "category", e.category);
+  core::h5::write_attr(g.id(), "source", e.source);
+  core::h5::write_attr(g.id(), "split", e.split);
+  core::h5::write_attr(g.id(), "seed", static_cast<int64_t>(e.seed));
+  core::h5::write_attr(g.id(), "num_links", static_cast<int64_t>(e.num_links));
   const hsize_t J = static_cast<hsize_t>(e.num_joints());
-  h5::write_dataset(g.id(), "joint_type", e.joint_type, {J}, where);
-  h5::write_dataset(g.id(), "joint_parent_link", e.joint_parent_link, {J}, where);
-  h5::write_dataset(g.id(), "joint_child_link", e.joint_child_link, {J}, where);
-  h5::write_dataset(g.id(), "joint_lower", e.joint_lower, {J}, where);
-  h5::write_dataset(g.id(), "joint_upper", e.joint_upper, {J}, where);
-  h5::write_dataset(g.id(), "q", e.q, {e.steps.size(), J}, where);
-  h5::write_dataset(g.id(), "discovery_order", e.discovery_order, {e.discovery_order.size()}, where);
+  core::h5::write_dataset(g.id(), "joint_type", e.joint_type, {J}, where);
+  core::h5::write_dataset(g.id(), "joint_parent_link", e.joint_parent_link, {J}, where);
+  core::h5::write_dataset(g.id(), "joint_child_link", e.joint_child_link, {J}, where);
+  core::h5::write_dataset(g.id(), "joint_lower", e.joint_lower, {J}, where);
+  core::h5::write_dataset(g.id(), "joint_upper", e.joint_upper, {J}, where);
+  core::h5::write_dataset(g.id(), "q", e.q, {e.steps.size(), J}, where);
+  core::h5::write_dataset(g.id(), "discovery_order", e.discovery_order, {e.discovery_order.size()}, where);
   for (size_t t = 0; t < e.steps.size(); ++t) {
-    h5::Handle sg = h5::create_group(g.id(), "step_" + std::to_string(t), path_);
+    core::h5::Handle sg = core::h5::create_group(g.id(), "step_" + std::to_string(t), path_);
     write_step(sg.id(), e.steps[t], header_, where + " step " + std::to_string(t));
   }
 }
 
 void DatasetWriter::copy_episode(const std::filesystem::path& source, const std::string& name) {
-  h5::Handle src = h5::open_file_readonly(source.string());
+  core::h5::Handle src = core::h5::open_file_readonly(source.string());
   const std::string path = "episodes/" + name;
-  if (!h5::has_object(src.id(), path)) throw std::runtime_error(source.string() + ": has no group /" + path);
+  if (!core::h5::has_object(src.id(), path)) throw std::runtime_error(source.string() + ": has no group /" + path);
   if (H5Ocopy(src.id(), path.c_str(), episodes_.id(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0)
     throw std::runtime_error(path_ + ": cannot copy /" + path + " from " + source.string());
 }

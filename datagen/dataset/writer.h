@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "datagen/dataset/h5_file.h"
+#include "core/h5_file.h"
 #include "datagen/dataset/schema.h"
 
 namespace sfa::datagen::dataset {
@@ -29,7 +29,7 @@ class DatasetWriter {
  private:
   std::string path_;
   DatasetHeader header_;
-  h5::Handle file_, episodes_;
+  core::h5::Handle file_, episodes_;
 };
 
 // Throws std::invalid_argument "<where>: ..." when an episode does not match the header's shapes and ranges.

@@ -3,174 +3,95 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
 #include <stdexcept>
+
+#include "core/text_file.h"
+#include "core/yaml_section.h"
 
 namespace sfa::datagen {
 namespace {
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
-// One YAML mapping of the config: typed getters that record which keys were read, then `finish` rejects the rest.
-class Section {
- public:
-  Section(const YAML::Node& node, std::string prefix, const std::string& source)
-      : node_(node), prefix_(std::move(prefix)), source_(source) {
-    if (node_ && !node_.IsNull() && !node_.IsMap()) fail(prefix_.empty() ? "<root>" : prefix_, node_, "must be a mapping");
-  }
-
-  template <class T>
-  void get(const std::string& key, T& value) {
-    used_.insert(key);
-    if (!node_ || !node_.IsMap() || !node_[key]) return;
-    const YAML::Node v = node_[key];
-    try {
-      if (!v.IsScalar()) throw YAML::Exception(v.Mark(), "");
-      value = v.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(path(key), v, std::string("expected ") + type_name<T>() + ", got '" + (v.IsScalar() ? v.Scalar() : "a list or mapping") + "'");
-    }
-  }
-
-  void get_list(const std::string& key, std::vector<double>& value) {
-    used_.insert(key);
-    if (!node_ || !node_.IsMap() || !node_[key]) return;
-    const YAML::Node v = node_[key];
-    if (!v.IsSequence() || v.size() == 0) fail(path(key), v, "expected a non-empty list of numbers");
-    value.clear();
-    for (const YAML::Node& x : v) {
-      try {
-        value.push_back(x.as<double>());
-      } catch (const YAML::Exception&) {
-        fail(path(key), x, "expected a list of numbers");
-      }
-    }
-  }
-
-  Section child(const std::string& key) {
-    used_.insert(key);
-    return Section(node_ && node_.IsMap() ? node_[key] : YAML::Node(), path(key), source_);
-  }
-
-  void finish() const {
-    if (!node_ || !node_.IsMap()) return;
-    for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
-      if (!used_.count(key)) fail(path(key), kv.first, "unknown key");
-    }
-  }
-
-  [[noreturn]] void fail(const std::string& key, const YAML::Node& at, const std::string& what) const {
-    std::string line;
-    if (at && at.Mark().line >= 0) line = " (line " + std::to_string(at.Mark().line + 1) + ")";
-    throw std::runtime_error(source_ + ": key '" + key + "'" + line + ": " + what);
-  }
-  void require(bool ok, const std::string& key, const std::string& what) const {
-    if (!ok) fail(path(key), node_ && node_.IsMap() ? node_[key] : YAML::Node(), what);
-  }
-
- private:
-  template <class T>
-  static const char* type_name() {
-    if constexpr (std::is_same_v<T, int>) return "an integer";
-    else if constexpr (std::is_same_v<T, std::string>) return "a string";
-    else return "a number";
-  }
-  std::string path(const std::string& key) const { return prefix_.empty() ? key : prefix_ + "." + key; }
-
-  YAML::Node node_;
-  std::string prefix_;
-  const std::string& source_;
-  std::set<std::string> used_;
-};
-
 }  // namespace
 
 DatagenConfig parse_datagen_config(const std::string& text, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw std::runtime_error(source + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = core::parse_yaml(text, source);
   DatagenConfig c;
-  Section top(root, "", source);
+  core::YamlSection top(root, "", source);
 
-  Section ep = top.child("episode");
+  core::YamlSection ep = top.child("episode");
   ep.get("steps", c.episode.steps);
-  ep.require(c.episode.steps >= 1 && c.episode.steps <= 100, "steps", "must be in 1..100");
+  ep.check(c.episode.steps >= 1 && c.episode.steps <= 100, "steps", "must be in 1..100");
   std::string initial = c.episode.random_initial_state ? "random" : "closed";
   ep.get("initial_state", initial);
-  ep.require(initial == "closed" || initial == "random", "initial_state", "must be 'closed' or 'random'");
+  ep.check(initial == "closed" || initial == "random", "initial_state", "must be 'closed' or 'random'");
   c.episode.random_initial_state = initial == "random";
   double min_deg = c.episode.min_move_revolute / kDegToRad;
   ep.get("min_move_revolute_deg", min_deg);
-  ep.require(min_deg >= 0 && min_deg < 360, "min_move_revolute_deg", "must be in [0, 360)");
+  ep.check(min_deg >= 0 && min_deg < 360, "min_move_revolute_deg", "must be in [0, 360)");
   c.episode.min_move_revolute = min_deg * kDegToRad;
   ep.get("min_move_prismatic", c.episode.min_move_prismatic);
-  ep.require(c.episode.min_move_prismatic >= 0, "min_move_prismatic", "must be >= 0");
+  ep.check(c.episode.min_move_prismatic >= 0, "min_move_prismatic", "must be >= 0");
   ep.get("hold_epsilon", c.episode.hold_epsilon);
-  ep.require(c.episode.hold_epsilon > 0, "hold_epsilon", "must be > 0");
+  ep.check(c.episode.hold_epsilon > 0, "hold_epsilon", "must be > 0");
   ep.finish();
 
-  Section cam = top.child("cameras");
+  core::YamlSection cam = top.child("cameras");
   CameraRigConfig& r = c.cameras;
   cam.get("count", r.num_cameras);
-  cam.require(r.num_cameras >= 1 && r.num_cameras <= 64, "count", "must be in 1..64");
+  cam.check(r.num_cameras >= 1 && r.num_cameras <= 64, "count", "must be in 1..64");
   cam.get("width", r.width);
-  cam.require(r.width >= 8 && r.width <= 4096, "width", "must be in 8..4096");
+  cam.check(r.width >= 8 && r.width <= 4096, "width", "must be in 8..4096");
   cam.get("height", r.height);
-  cam.require(r.height >= 8 && r.height <= 4096, "height", "must be in 8..4096");
+  cam.check(r.height >= 8 && r.height <= 4096, "height", "must be in 8..4096");
   cam.get("fov_y_deg", r.fov_y_deg);
-  cam.require(r.fov_y_deg > 1 && r.fov_y_deg < 170, "fov_y_deg", "must be in (1, 170)");
+  cam.check(r.fov_y_deg > 1 && r.fov_y_deg < 170, "fov_y_deg", "must be in (1, 170)");
   cam.get("distance", r.distance);
-  cam.require(r.distance > 0, "distance", "must be > 0");
+  cam.check(r.distance > 0, "distance", "must be > 0");
   cam.get_list("elevations_deg", r.elevations_deg);
   cam.get("azimuth_offset_deg", r.azimuth_offset_deg);
   cam.get("azimuth_jitter_deg", r.azimuth_jitter_deg);
   cam.get("elevation_jitter_deg", r.elevation_jitter_deg);
   cam.get("distance_jitter", r.distance_jitter);
   cam.get("target_jitter", r.target_jitter);
-  cam.require(r.azimuth_jitter_deg >= 0 && r.elevation_jitter_deg >= 0 && r.distance_jitter >= 0 && r.target_jitter >= 0,
+  cam.check(r.azimuth_jitter_deg >= 0 && r.elevation_jitter_deg >= 0 && r.distance_jitter >= 0 && r.target_jitter >= 0,
               "azimuth_jitter_deg", "jitters must be >= 0");
   cam.get("near_clip", c.raster.near_clip);
-  cam.require(c.raster.near_clip > 0, "near_clip", "must be > 0");
+  cam.check(c.raster.near_clip > 0, "near_clip", "must be > 0");
   cam.finish();
 
-  Section noise = top.child("depth_noise");
+  core::YamlSection noise = top.child("depth_noise");
   noise.get("sigma_base", c.depth_noise.sigma_base);
   noise.get("sigma_per_depth2", c.depth_noise.sigma_per_depth2);
-  noise.require(c.depth_noise.sigma_base >= 0 && c.depth_noise.sigma_per_depth2 >= 0, "sigma_base", "must be >= 0");
+  noise.check(c.depth_noise.sigma_base >= 0 && c.depth_noise.sigma_per_depth2 >= 0, "sigma_base", "must be >= 0");
   noise.finish();
 
-  Section obs = top.child("observation");
+  core::YamlSection obs = top.child("observation");
   obs.get("points", c.observation.num_points);
-  obs.require(c.observation.num_points >= 1 && c.observation.num_points <= 1 << 20, "points", "must be in 1..2^20");
+  obs.check(c.observation.num_points >= 1 && c.observation.num_points <= 1 << 20, "points", "must be in 1..2^20");
   obs.get("downsample_leaf", c.observation.downsample.leaf_size);
-  obs.require(c.observation.downsample.leaf_size > 0, "downsample_leaf", "must be > 0");
+  obs.check(c.observation.downsample.leaf_size > 0, "downsample_leaf", "must be > 0");
   obs.get("downsample_target_points", c.observation.downsample.target_points);
-  obs.require(c.observation.downsample.target_points >= c.observation.num_points, "downsample_target_points",
+  obs.check(c.observation.downsample.target_points >= c.observation.num_points, "downsample_target_points",
               "must be >= observation.points");
   obs.get("normal_neighbours", c.observation.normals.neighbours);
-  obs.require(c.observation.normals.neighbours >= 3, "normal_neighbours", "must be >= 3");
+  obs.check(c.observation.normals.neighbours >= 3, "normal_neighbours", "must be >= 3");
   obs.finish();
 
-  Section grid = top.child("grid");
+  core::YamlSection grid = top.child("grid");
   grid.get("resolution", c.grid.resolution);
-  grid.require(c.grid.resolution >= 2 && c.grid.resolution <= 1024, "resolution", "must be in 2..1024");
+  grid.check(c.grid.resolution >= 2 && c.grid.resolution <= 1024, "resolution", "must be in 2..1024");
   std::vector<double> min = {c.grid.min.x(), c.grid.min.y(), c.grid.min.z()};
-  grid.get_list("min", min);
-  grid.require(min.size() == 3, "min", "must have 3 values");
+  grid.get_list("min", min, 3);
   c.grid.min = Eigen::Vector3f(min[0], min[1], min[2]);
   grid.get("extent", c.grid.extent);
-  grid.require(c.grid.extent > 0, "extent", "must be > 0");
+  grid.check(c.grid.extent > 0, "extent", "must be > 0");
   grid.finish();
 
-  Section hist = top.child("history");
+  core::YamlSection hist = top.child("history");
   hist.get("leaf", c.history_leaf);
-  hist.require(c.history_leaf > 0, "leaf", "must be > 0");
+  hist.check(c.history_leaf > 0, "leaf", "must be > 0");
   hist.finish();
 
   top.finish();
@@ -178,11 +99,7 @@ DatagenConfig parse_datagen_config(const std::string& text, const std::string& s
 }
 
 DatagenConfig load_datagen_config(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open config file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse_datagen_config(ss.str(), path.string());
+  return parse_datagen_config(core::read_text(path), path.string());
 }
 
 std::string datagen_config_to_yaml(const DatagenConfig& c) {

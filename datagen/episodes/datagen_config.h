@@ -28,7 +28,7 @@ struct DatagenConfig {
   RasterConfig raster;
   DepthNoiseConfig depth_noise;
   ObservationConfig observation;
-  VoxelGridSpec grid;
+  core::VoxelGrid grid;
   float history_leaf = 0.01f;  // seen surface points are kept once per cell of this size, in each link's frame
 };
 

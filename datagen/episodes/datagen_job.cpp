@@ -5,9 +5,11 @@
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/h5_file.h"
 #include "core/progress.h"
 #include "core/text_file.h"
 #include "datagen/dataset/writer.h"
@@ -104,8 +106,8 @@ DatagenResult run_datagen(const DatagenJob& job) {
     } catch (const std::exception& e) {
       error = e.what();
     }
-#pragma omp critical(sfa_hdf5)
     {
+      std::lock_guard<std::mutex> lock(core::h5::hdf5_mutex());  // HDF5 is not thread-safe; the progress line too
       try {
         if (error.empty()) {
           fs::path tmp = shard_of(s.index);

@@ -27,7 +27,8 @@ void SurfaceHistory::add(const LabeledCloud& cloud, const std::vector<Eigen::Iso
 }
 
 dataset::SparseVolume SurfaceHistory::volume(const std::vector<Eigen::Isometry3d>& poses,
-                                             const std::vector<uint8_t>& link_label, const VoxelGridSpec& grid) const {
+                                             const std::vector<uint8_t>& link_label,
+                                             const core::VoxelGrid& grid) const {
   std::vector<std::pair<int64_t, uint8_t>> hits;
   for (size_t l = 0; l < local_.size(); ++l) {
     const Eigen::Isometry3f pose = poses.at(l).cast<float>();

@@ -24,7 +24,7 @@ class SurfaceHistory {
   // Label per occupied voxel: the label with the most points inside; ties go to the higher label (a thin
   // discovered part against the base). Voxels in lexicographic (i, j, k) order.
   dataset::SparseVolume volume(const std::vector<Eigen::Isometry3d>& poses, const std::vector<uint8_t>& link_label,
-                               const VoxelGridSpec& grid) const;
+                               const core::VoxelGrid& grid) const;
   size_t points(size_t link) const { return local_.at(link).size(); }
 
  private:

@@ -7,6 +7,7 @@
 
 #include "datagen/objects/kinematics.h"
 #include "datagen/observe/fuse_views.h"
+#include "datagen/render/link_color.h"
 #include "datagen/render/rasterizer.h"
 #include "datagen/render/triangle_soup.h"
 
@@ -16,8 +17,8 @@ namespace {
 const Eigen::Vector3f kBackground(1.0f, 1.0f, 1.0f);
 
 // Display colour: lifted a little so black materials still show their shape, shaded by a head-light.
-RgbImage shaded_rgb(const RenderedView& view, const Camera& camera) {
-  RgbImage tile(view.width, view.height, kBackground);
+core::Image shaded_rgb(const RenderedView& view, const Camera& camera) {
+  core::Image tile(view.width, view.height, kBackground);
   const Eigen::Vector3f eye = camera.position().cast<float>();
   for (int v = 0; v < view.height; ++v)
     for (int u = 0; u < view.width; ++u) {
@@ -65,9 +66,9 @@ std::vector<double> opening_state(const ArticulatedObject& obj, double t) {
   return q;
 }
 
-RgbImage splat_points(const std::vector<Eigen::Vector3f>& xyz, const std::vector<Eigen::Vector3f>& colours,
+core::Image splat_points(const std::vector<Eigen::Vector3f>& xyz, const std::vector<Eigen::Vector3f>& colours,
                       const Camera& camera, int size) {
-  RgbImage tile(size, size, kBackground);
+  core::Image tile(size, size, kBackground);
   const Eigen::Matrix3f rotation = camera.world_from_camera.linear().cast<float>();  // columns: right, down, fwd
   const float scale = size / 3.0f;                                                   // [-1.5, 1.5] across the tile
   std::vector<float> depth(static_cast<size_t>(size) * size, std::numeric_limits<float>::infinity());
@@ -122,7 +123,7 @@ InspectImage make_inspect_image(const ArticulatedObject& obj, int tile_size) {
   const int first = moving_pixels[0].second, second = moving_pixels[1 % moving_pixels.size()].second;
 
   const int gap = std::max(2, tile_size / 32);
-  out.image = RgbImage(3 * tile_size + 2 * gap, 3 * tile_size + 2 * gap, Eigen::Vector3f(0.25f, 0.25f, 0.25f));
+  out.image = core::Image(3 * tile_size + 2 * gap, 3 * tile_size + 2 * gap, Eigen::Vector3f(0.25f, 0.25f, 0.25f));
   out.cameras = {first, second};
   for (int row = 0; row < 3; ++row) {
     InspectState& state = out.states[row];

@@ -11,7 +11,7 @@
 
 #include "datagen/objects/articulated_object.h"
 #include "datagen/render/camera_rig.h"
-#include "datagen/render/rgb_image.h"
+#include "core/image.h"
 
 namespace sfa::datagen {
 
@@ -22,7 +22,7 @@ struct InspectState {
 };
 
 struct InspectImage {
-  RgbImage image;
+  core::Image image;
   std::vector<InspectState> states;
   std::vector<int> cameras;  // rig cameras of the two RGB columns
 };
@@ -35,7 +35,7 @@ InspectImage make_inspect_image(const ArticulatedObject& obj, int tile_size);
 
 // Orthographic splat of coloured points onto a size x size tile covering [-1.5, 1.5] around the origin, viewed
 // along `camera`'s direction (nearest point wins per pixel, 2x2 pixel splats, darker with depth).
-RgbImage splat_points(const std::vector<Eigen::Vector3f>& xyz, const std::vector<Eigen::Vector3f>& colours,
+core::Image splat_points(const std::vector<Eigen::Vector3f>& xyz, const std::vector<Eigen::Vector3f>& colours,
                       const Camera& camera, int size);
 
 }  // namespace sfa::datagen

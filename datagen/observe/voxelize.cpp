@@ -7,23 +7,8 @@
 
 namespace sfa::datagen {
 
-Eigen::Vector3i VoxelGridSpec::ijk(int64_t linear) const {
-  const int64_t v = resolution;
-  return {static_cast<int>(linear / (v * v)), static_cast<int>((linear / v) % v), static_cast<int>(linear % v)};
-}
-
-bool VoxelGridSpec::locate(const Eigen::Vector3f& p, Eigen::Vector3i& ijk_out) const {
-  const float size = voxel_size();
-  for (int a = 0; a < 3; ++a) {
-    const float t = std::floor((p[a] - min[a]) / size);
-    if (!(t >= 0 && t < resolution)) return false;  // also false for NaN
-    ijk_out[a] = static_cast<int>(t);
-  }
-  return true;
-}
-
 SparseVoxels voxelize(const std::vector<Eigen::Vector3f>& xyz, const std::vector<Eigen::Vector3f>& normal,
-                      const std::vector<Eigen::Vector3f>& rgb, const VoxelGridSpec& grid) {
+                      const std::vector<Eigen::Vector3f>& rgb, const core::VoxelGrid& grid) {
   if (grid.resolution <= 0 || !(grid.extent > 0) || !grid.min.allFinite())
     throw std::invalid_argument("voxelize: grid needs resolution > 0 and extent > 0, got resolution " +
                                 std::to_string(grid.resolution) + ", extent " + std::to_string(grid.extent));
@@ -64,7 +49,7 @@ SparseVoxels voxelize(const std::vector<Eigen::Vector3f>& xyz, const std::vector
   return out;
 }
 
-SparseVoxels voxelize(const LabeledCloud& cloud, const VoxelGridSpec& grid) {
+SparseVoxels voxelize(const LabeledCloud& cloud, const core::VoxelGrid& grid) {
   if (cloud.normal.size() != cloud.size())
     throw std::invalid_argument("voxelize: the cloud has no normals (run estimate_normals first)");
   return voxelize(cloud.xyz, cloud.normal, cloud.rgb, grid);

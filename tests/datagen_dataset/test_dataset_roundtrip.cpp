@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "datagen/dataset/downsample.h"
-#include "datagen/dataset/h5_file.h"
+#include "core/h5_file.h"
 #include "datagen/dataset/inspect.h"
 #include "datagen/dataset/reader.h"
 #include "datagen/dataset/writer.h"
@@ -99,8 +99,8 @@ TEST(DatasetErrors, WrongVersionTruncatedAndMissingFilesAreClearErrors) {
   const fs::path p = temp_file("version.h5");
   write_small(p);
   {
-    h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    h5::write_attr(f.id(), "format_version", int64_t{99});
+    core::h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    core::h5::write_attr(f.id(), "format_version", int64_t{99});
   }
   std::string e = error_of([&] { DatasetReader r(p); });
   EXPECT_NE(e.find(p.string()), std::string::npos) << e;
@@ -146,10 +146,10 @@ TEST(DatasetErrors, ShapeMismatchNamesTheDataset) {
   const fs::path p = temp_file("shape.h5");
   write_small(p);
   {
-    h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    h5::Handle g(H5Gopen2(f.id(), "episodes/000003/step_1", H5P_DEFAULT), H5Gclose);
+    core::h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    core::h5::Handle g(H5Gopen2(f.id(), "episodes/000003/step_1", H5P_DEFAULT), H5Gclose);
     H5Ldelete(g.id(), "points", H5P_DEFAULT);
-    h5::write_dataset<float>(g.id(), "points", std::vector<float>(5 * 9), {5, 9}, "test");
+    core::h5::write_dataset<float>(g.id(), "points", std::vector<float>(5 * 9), {5, 9}, "test");
   }
   const DatasetReader r(p);
   EXPECT_NO_THROW(r.read_step(0, 0));

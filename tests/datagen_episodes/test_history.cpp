@@ -11,7 +11,7 @@ namespace {
 using testing::three_part_cabinet;
 
 // Voxels of `vol` (with label `label`, or any label when < 0) whose centre lies in the box [lo, hi].
-int count_in_box(const dataset::SparseVolume& vol, const VoxelGridSpec& grid, const Eigen::Vector3f& lo,
+int count_in_box(const dataset::SparseVolume& vol, const core::VoxelGrid& grid, const Eigen::Vector3f& lo,
                  const Eigen::Vector3f& hi, int label) {
   int n = 0;
   for (size_t m = 0; m < vol.size(); ++m) {
@@ -31,7 +31,7 @@ TEST(EpisodeHistory, ClosedDrawerKeepsItsSeenInsideLabelledAsTheDrawer) {
   config.observation.downsample.target_points = 10000;
   config.history_leaf = 0.01f;
   config.grid.resolution = 48;  // voxel 0.0625: the drawer floor (top z = 0.12) and the shelf (top z = 0.04) apart
-  const VoxelGridSpec& grid = config.grid;
+  const core::VoxelGrid& grid = config.grid;
   // Open the drawer fully (its inside faces the cameras above), then close it again.
   EpisodePlan plan{{0.0, 0.0}, {{0, 0.8}, {0, 0.0}}};
   const dataset::EpisodeRecord ep = simulate_episode(obj, plan, config, 5);

@@ -13,6 +13,7 @@
 #include "datagen/observe/inspect_image.h"
 #include "datagen/observe/observation.h"
 #include "datagen/render/camera_rig.h"
+#include "datagen/render/link_color.h"
 #include "datagen/render/rasterizer.h"
 #include "datagen/render/triangle_soup.h"
 #include "tests/datagen_render/test_helpers.h"
@@ -22,11 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 // Pixels of `tile` (x0, y0, size) whose colour is within 2/255 of `colour` times some shade in (0, 1].
-int pixels_of_hue(const RgbImage& image, int x0, int y0, int size, const Eigen::Vector3f& colour) {
+int pixels_of_hue(const sfa::core::Image& image, int x0, int y0, int size, const Eigen::Vector3f& colour) {
   int n = 0;
   for (int v = y0; v < y0 + size; ++v)
     for (int u = x0; u < x0 + size; ++u) {
-      const Eigen::Vector3f c = image.get(u, v);
+      const Eigen::Vector3f c = image.colour(u, v);
       const float shade = c.dot(colour) / colour.squaredNorm();
       if (shade > 0.3f && shade <= 1.01f && (c - shade * colour).norm() < 0.02f) ++n;
     }

@@ -183,7 +183,7 @@ TEST(FarthestPointSampling, FastImplementationPicksWhatPclPicks) {
 
 TEST(Voxelize, HandMadeCloudGivesHandComputedVoxels) {
   // Grid [-1.5, 1.5]^3 at v = 3: unit voxels, voxel i covers [-1.5 + i, -0.5 + i).
-  VoxelGridSpec grid;
+  sfa::core::VoxelGrid grid;
   grid.resolution = 3;
   const std::vector<Eigen::Vector3f> xyz = {
       {-1.0f, -1.0f, -1.0f},  // (0,0,0) -> linear 0
@@ -252,7 +252,7 @@ TEST(Observation, ThreePartObjectGivesLabelledDeterministicPoints) {
   }
   for (int l = 0; l < 3; ++l) EXPECT_GT(per_link[l], 100) << "link " << l;
   // V_t from the same dense cloud: inside the grid, sorted indices.
-  const SparseVoxels vox = voxelize(one.dense, VoxelGridSpec{});
+  const SparseVoxels vox = voxelize(one.dense, sfa::core::VoxelGrid{});
   EXPECT_GT(vox.size(), 500u);
   EXPECT_EQ(vox.outside, 0u);
   EXPECT_TRUE(std::is_sorted(vox.index.begin(), vox.index.end()));

@@ -47,11 +47,11 @@ ResultPanelStep front_face_step(int upper, const std::string& title) {
 
 // Pixels of panel p's picture (below the title, above the legend) for which `pred` holds.
 template <class Pred>
-int count_in_panel(const datagen::RgbImage& img, const ResultLayout& layout, int p, Pred pred) {
+int count_in_panel(const core::Image& img, const ResultLayout& layout, int p, Pred pred) {
   const Eigen::Vector2i o = layout.panel_origin(p);
   int n = 0;
   for (int v = 0; v < layout.panel_size; ++v)
-    for (int u = 0; u < layout.panel_size; ++u) n += pred(img.get(o.x() + u, o.y() + layout.title_height + v));
+    for (int u = 0; u < layout.panel_size; ++u) n += pred(img.colour(o.x() + u, o.y() + layout.title_height + v));
   return n;
 }
 
@@ -62,7 +62,7 @@ TEST(ResultImage, OnePanelPerStepPlusTheModel) {
                                               front_face_step(2, "step 2: part 2 moved"),
                                               front_face_step(2, "step 3")};
   const ArticulatedModel model = two_joint_model();
-  const datagen::RgbImage img = render_result_image(steps, model);
+  const core::Image img = render_result_image(steps, model);
   const ResultLayout layout = result_layout(3);
   ASSERT_EQ(layout.panels, 4);
   ASSERT_EQ(layout.columns, 3);

@@ -74,7 +74,7 @@ TEST(ModelConfig, CpuSmallPresetValues) {
   EXPECT_EQ(p.hold.kind, NetKind::Hold);
   EXPECT_EQ(p.joint.kind, NetKind::Joint);
   EXPECT_EQ(p.hold.grid.resolution, 48);
-  EXPECT_EQ(p.hold.grid.min, (std::array<float, 3>{-1.5f, -1.5f, -1.5f}));
+  EXPECT_EQ(p.hold.grid.min, Eigen::Vector3f(-1.5f, -1.5f, -1.5f));
   EXPECT_EQ(p.hold.grid.extent, 3.0f);
   EXPECT_EQ(p.hold.point.planes, (std::vector<int64_t>{16, 32, 64, 128}));
   EXPECT_EQ(p.hold.point.strides, (std::vector<int64_t>{1, 4, 4, 4}));
@@ -133,7 +133,7 @@ TEST(ModelConfig, ErrorsNameTheSourceAndKey) {
   EXPECT_EQ(preset_error(replace(kSmallPreset, "    share_planes: 8\n", "    share_planes: 8\n    width: 3\n")),
             "test.yaml: key 'hold.point_transformer.width' (line 12): unknown key");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "resolution: 16", "resolution: big")),
-            "test.yaml: key 'grid.resolution' (line 2): expected a finite integer, got 'big'");
+            "test.yaml: key 'grid.resolution' (line 2): expected an integer, got 'big'");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "planes: [16, 32]", "planes: 16")),
             "test.yaml: key 'hold.point_transformer.planes' (line 7): expected a non-empty list of integers");
   EXPECT_EQ(preset_error(replace(kSmallPreset, "min: [-1.5, -1.5, -1.5]", "min: [-1.5, -1.5]")),
@@ -163,7 +163,7 @@ TEST(ModelConfig, ErrorsNameTheSourceAndKey) {
   EXPECT_EQ(preset_error(replace(kSmallPreset, "grid:", "grids:")), "test.yaml: key 'grid' (line 1): missing");
   EXPECT_EQ(preset_error("grid: [1, 2"), "test.yaml: not valid YAML: yaml-cpp: error at line 1, column 1: end of "
                                          "sequence flow not found");
-  EXPECT_EQ(preset_error(""), "test.yaml: empty model preset");
+  EXPECT_EQ(preset_error(""), "test.yaml: empty (no settings in the file)");
 }
 
 TEST(ModelConfig, SingleNetErrors) {
@@ -183,6 +183,6 @@ TEST(ModelConfig, MissingPresetFile) {
     load_model_preset("/nonexistent/models.yaml");
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/models.yaml: cannot open model preset");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/models.yaml: cannot read");
   }
 }

@@ -1,15 +1,13 @@
-#include "datagen/dataset/h5_file.h"
+#include "core/h5_file.h"
 
 #include <algorithm>
 #include <mutex>
 #include <stdexcept>
 
-namespace sfa::datagen::dataset::h5 {
-namespace {
+#include "core/error.h"
 
-[[noreturn]] void fail(const std::string& where, const std::string& what) {
-  throw std::runtime_error(where + ": " + what);
-}
+namespace sfa::core::h5 {
+namespace {
 
 template <class T>
 hid_t native_type();
@@ -83,6 +81,17 @@ Handle& Handle::operator=(Handle&& o) noexcept {
 void Handle::reset() {
   if (id_ >= 0 && close_) close_(id_);
   id_ = -1;
+}
+
+bool Handle::close() {
+  const hid_t id = id_;
+  id_ = -1;
+  return id < 0 || !close_ || close_(id) >= 0;
+}
+
+std::mutex& hdf5_mutex() {
+  static std::mutex m;
+  return m;
 }
 
 void silence_errors() {
@@ -291,4 +300,4 @@ SFA_H5_INSTANTIATE(uint32_t)
 SFA_H5_INSTANTIATE(uint64_t)
 #undef SFA_H5_INSTANTIATE
 
-}  // namespace sfa::datagen::dataset::h5
+}  // namespace sfa::core::h5

@@ -1,9 +1,9 @@
-#include "train/bitmap_font.h"
+#include "core/bitmap_font.h"
 
 #include <cctype>
 #include <map>
 
-namespace sfa::train {
+namespace sfa::core {
 
 std::array<uint8_t, kGlyphHeight> glyph_rows(char c) {
   static const std::map<char, std::array<uint8_t, kGlyphHeight>> font = {
@@ -60,4 +60,17 @@ std::array<uint8_t, kGlyphHeight> glyph_rows(char c) {
   return {0x1f, 0x11, 0x11, 0x11, 0x11, 0x11, 0x1f};
 }
 
-}  // namespace sfa::train
+void draw_text(Image& image, int x, int y, const std::string& text, const Rgb8& colour, int scale) {
+  const int advance = (kGlyphWidth + 1) * scale;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const auto rows = glyph_rows(text[i]);
+    for (int r = 0; r < kGlyphHeight; ++r)
+      for (int col = 0; col < kGlyphWidth; ++col)
+        if (rows[r] & (1 << (kGlyphWidth - 1 - col)))
+          for (int dy = 0; dy < scale; ++dy)
+            for (int dx = 0; dx < scale; ++dx)
+              image.set(x + static_cast<int>(i) * advance + col * scale + dx, y + r * scale + dy, colour);
+  }
+}
+
+}  // namespace sfa::core

@@ -1,15 +1,16 @@
-// Thin RAII layer over the HDF5 C API for the dataset writer and reader: owned handles, typed attributes and
-// gzip-chunked datasets. Every failure throws std::runtime_error naming the file and the object path. HDF5's own
+// Thin RAII layer over the HDF5 C API (datasets, checkpoints): owned handles, the one HDF5 lock, typed attributes
+// and gzip-chunked datasets. Every failure throws std::runtime_error naming the file and the object path. HDF5's own
 // error printing is switched off (it would spill a stack trace on stderr for an ordinary "not an HDF5 file").
 // Objects are created without modification times so that the same content always gives the same bytes.
 #pragma once
 #include <hdf5.h>
 
 #include <cstdint>
+#include <mutex>
 #include <string>
 #include <vector>
 
-namespace sfa::datagen::dataset::h5 {
+namespace sfa::core::h5 {
 
 class Handle {
  public:
@@ -21,6 +22,7 @@ class Handle {
   Handle& operator=(Handle&& o) noexcept;
   ~Handle() { reset(); }
   void reset();
+  bool close();  // closes now; false when HDF5 reports an error (a write that could not be flushed)
   hid_t id() const { return id_; }
   bool valid() const { return id_ >= 0; }
 
@@ -30,6 +32,10 @@ class Handle {
 };
 
 void silence_errors();
+
+// Debian's HDF5 is the serial build (not thread-safe): every thread that calls into HDF5 while another may too
+// (datagen's episode threads, the training loader beside checkpoint writes) holds this one lock around the calls.
+std::mutex& hdf5_mutex();
 
 Handle create_file(const std::string& path);       // truncates; HDF5 1.10 format (checksummed metadata)
 Handle open_file_readonly(const std::string& path);  // throws "<path>: not a readable HDF5 file (truncated ...)"
@@ -64,4 +70,4 @@ template <class T>
 std::vector<T> read_dataset(hid_t loc, const std::string& name, const std::vector<int64_t>& expected,
                             const std::string& where, std::vector<hsize_t>* dims_out = nullptr);
 
-}  // namespace sfa::datagen::dataset::h5
+}  // namespace sfa::core::h5

@@ -51,7 +51,7 @@ Tensor sum_to(const Tensor& x, const Shape& shape);
 Tensor expand(const Tensor& x, const Shape& shape);  // broadcast to `shape` (a copy), gradient sum_to
 
 // --- linear algebra -----------------------------------------------------------------------------------------
-// a [.., n, k] @ b [.., k, m]; batch dims broadcast; a 2-d operand is shared by every batch (Eigen GEMM).
+// a [.., n, k] @ b [.., k, m]; batch dims broadcast; a 2-d operand is shared by every batch (tensor/gemm.h).
 Tensor matmul(const Tensor& a, const Tensor& b);
 
 // --- shape --------------------------------------------------------------------------------------------------

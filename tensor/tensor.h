@@ -100,7 +100,7 @@ struct TensorImpl {
   Tensor grad;
 };
 
-// Dispatch on a floating dtype: SFA_DISPATCH_FLOAT(t.dtype(), "op", [&](auto tag){ using T = decltype(tag); ... })
+// Dispatch on a floating dtype: dispatch_float(t.dtype(), "op", [&](auto tag){ using T = decltype(tag); ... })
 template <class F>
 decltype(auto) dispatch_float(DType d, const char* op, F&& f) {
   switch (d) {

@@ -8,7 +8,7 @@ hold:
   point_transformer: &point_transformer
     planes: [16, 32, 64, 128]
     blocks: [1, 1, 1, 1]
-    strides: [1, 4, 4, 4]     # 2048 -> 512 -> 128 -> 32 points
+    strides: [1, 4, 4, 4]     # 1024 -> 256 -> 64 -> 16 points (cpu-small datagen writes n = 1024)
     nsample: [8, 16, 16, 16]
     share_planes: 8
 push:

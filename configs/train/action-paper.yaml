@@ -1,4 +1,7 @@
 # Training config: action nets (hold + push), paper preset (reference Point Transformer widths). Every key: train/README.md.
+# From the paper: the nets and their inputs (model: ../models/paper.yaml, n = 2048), the hold BCE and push MSE
+# losses. The paper gives no optimiser, learning rate, schedule, batch size, epochs, augmentation or loss weights:
+# those values below are this project's choices.
 task: action
 model: ../models/paper.yaml      # model preset, relative to this file
 seed: 0                           # --seed overrides

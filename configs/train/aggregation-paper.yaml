@@ -1,4 +1,7 @@
 # Training config: part aggregation net (3D U-Net, v = 96), paper preset. Every key: train/README.md.
+# From the paper: the net and its input (model: ../models/paper.yaml, v = 96) and the voxel-wise cross-entropy
+# loss. The paper gives no optimiser, learning rate, schedule, batch size, epochs, augmentation or class weights:
+# those values below are this project's choices.
 task: aggregation
 model: ../models/paper.yaml       # model preset, relative to this file
 seed: 0

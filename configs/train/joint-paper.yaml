@@ -1,4 +1,7 @@
 # Training config: joint estimation net (3D U-Net, v = 96), paper preset. Every key: train/README.md.
+# From the paper: the net and its input (model: ../models/paper.yaml, v = 96), the BCE (type), cosine (axis) and
+# MSE (pivot distance) losses. The paper gives no optimiser, learning rate, schedule, batch size, epochs,
+# augmentation or loss weights: those values below are this project's choices.
 task: joint
 model: ../models/paper.yaml       # model preset, relative to this file
 seed: 0

@@ -25,6 +25,9 @@ foreach(src ${bench_srcs})
   if(name STREQUAL "bench_gemm")
     target_include_directories(${name} SYSTEM PRIVATE ${OPENBLAS_INCLUDE_DIR})
   endif()
+  if(name STREQUAL "bench_real_objects")  # finds ../shared/partnet-mobility from the source tree
+    target_compile_definitions(${name} PRIVATE SFA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endif()
   if(name STREQUAL "bench_pt")  # times sfa's kNN against PCL's KdTreeFLANN
     target_include_directories(${name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
     target_link_libraries(${name} PRIVATE ${PCL_LIBRARIES})

@@ -1,7 +1,9 @@
-// Conv3d 3x3x3 (stride 1, padding 1, bias) forward + backward (grad input, grad weight, grad bias), batch 1, on the
-// sfa kernels (nn/kernels/conv3d.h, what the autograd op nn::conv3d runs). Prints one line
-// "sfa_s=<best wall seconds of one fwd+bwd> cpu_s=<best process CPU seconds> sfa_gflops=<at sfa_s> peak_rss_mb=..
-// checksum=.. forward_s=.. grad_input_s=.. grad_weight_s=.." (the last three: best time of each part alone);
+// Conv3d 3x3x3 (stride 1, padding 1, bias) forward + backward (grad input, grad weight, grad bias), batch 1, timed
+// two ways: as PyTorch is (bench/torch_conv3d.py), through autograd — nn::conv3d on fresh tensors every repetition,
+// y.backward(gy) — and on the raw kernels (nn/kernels/conv3d.h) with preallocated buffers. Prints one line
+// "sfa_s=<best wall seconds of one autograd fwd+bwd> cpu_s=<its process CPU seconds> sfa_gflops=<at sfa_s>
+// kernel_s=<best wall seconds of the kernels alone> kernel_cpu_s=.. peak_rss_mb=.. checksum=.. forward_s=..
+// grad_input_s=.. grad_weight_s=.." (the last three: best kernel time of each part alone);
 // scripts/bench.sh pairs it with bench/torch_conv3d.py (same shapes, same threads) into a BENCH line. FLOPs counted:
 // 3 x 2 x Cout x Cin x 27 x voxels (forward, grad input, grad weight; the bias sums are not counted), the count of a
 // direct convolution: the Winograd forward and grad input do 2.25x fewer, so sfa_gflops can exceed the peak.
@@ -19,7 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "nn/conv.h"
 #include "nn/kernels/conv3d.h"
+#include "tensor/autograd.h"
 
 namespace k = sfa::nn::kernels;
 
@@ -72,12 +76,25 @@ int main(int argc, char** argv) {
       phase[2] = std::min(phase[2], secs(t2, t3));
     }
   }
+  // Through autograd, as a training step runs it: fresh tensors (allocation, zeroing of the gradients included).
+  double best_ag = 1e30, best_ag_cpu = 1e30;
+  for (int64_t r = 0; r < reps + 1; ++r) {
+    const double c0 = cpu_now();
+    const auto t0 = clock::now();
+    sfa::Tensor xt = sfa::Tensor::from_vector(x, {1, cin, res, res, res}).set_requires_grad(true);
+    sfa::Tensor wt = sfa::Tensor::from_vector(w, {cout, cin, 3, 3, 3}).set_requires_grad(true);
+    sfa::Tensor bt = sfa::Tensor::from_vector(b, {cout}).set_requires_grad(true);
+    sfa::Tensor yt = sfa::nn::conv3d(xt, wt, bt, 1, 1);
+    yt.backward(sfa::Tensor::from_vector(gy, {1, cout, res, res, res}));
+    const double cs = cpu_now() - c0;
+    if (r > 0) best_ag = std::min(best_ag, secs(t0, clock::now())), best_ag_cpu = std::min(best_ag_cpu, cs);
+  }
   const double flops = 3.0 * 2.0 * cout * cin * 27.0 * g.out_spatial();
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
-  std::printf("sfa_s=%.4f cpu_s=%.4f sfa_gflops=%.1f peak_rss_mb=%.0f checksum=%.6g forward_s=%.4f "
-              "grad_input_s=%.4f grad_weight_s=%.4f\n",
-              best, best_cpu, flops / best * 1e-9, ru.ru_maxrss / 1024.0,
+  std::printf("sfa_s=%.4f cpu_s=%.4f sfa_gflops=%.1f kernel_s=%.4f kernel_cpu_s=%.4f peak_rss_mb=%.0f checksum=%.6g "
+              "forward_s=%.4f grad_input_s=%.4f grad_weight_s=%.4f\n",
+              best_ag, best_ag_cpu, flops / best_ag * 1e-9, best, best_cpu, ru.ru_maxrss / 1024.0,
               static_cast<double>(y[123] + gx[456] + gw[7] + gb[0]), phase[0], phase[1], phase[2]);
   return 0;
 }

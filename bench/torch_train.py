@@ -8,6 +8,10 @@ Nets (the same architectures as sfa's models/, built from the same preset YAML):
   transposed-conv up, skip concat, 1x1x1 head), 21 -> 7 / 14 -> 5 channels.
 Step = forward + the trainer's loss (BCE / MSE / weighted cross entropy / BCE + cosine + MSE on a voxel mask) +
 backward + AdamW step, float32, train mode, on a synthetic batch of the real input shape.
+Point nets are timed twice: `--reference as-written` keeps the reference's algorithm (a kNN search in every
+layer, FPS looping over the clouds one at a time); `--reference fair` gives it sfa's algorithm: one kNN per level
+(a topk search cached for the step and shared by the level's layers, grouping and interpolation) and FPS
+vectorised over the clouds of the batch. The U-Nets have no such choice (both are the same computation).
 Prints `torch_samples_per_s=<B / median wall s> cpu_samples_per_s=<B / median CPU s> peak_rss_mb=<MB>`.
 """
 import argparse
@@ -26,6 +30,47 @@ sys.path.insert(0, os.path.join(HERE, "..", "tests", "fixtures"))
 sys.path.insert(0, HERE)
 import make_point_fixtures as ref  # noqa: E402
 from torch_pt import topk_knn  # noqa: E402
+
+
+def fair_point_ops():
+    """kNN with distances by one GEMM + topk, cached per step (the level's layers reuse it), and batched FPS.
+    Returns the cache to clear at the start of each step."""
+    cache = {}
+
+    def knn(k, xyz, new_xyz, offset, new_offset):
+        key = (xyz.data_ptr(), new_xyz.data_ptr(), xyz.shape[0], new_xyz.shape[0], k)
+        if key not in cache:
+            idx, dist = [], []
+            for (s, e), (ns, ne) in zip(ref.segments(offset), ref.segments(new_offset)):
+                a, b = new_xyz[ns:ne], xyz[s:e]
+                d2 = (a * a).sum(1, keepdim=True) + (b * b).sum(1)[None, :] - 2.0 * (a @ b.t())
+                d, i = torch.topk(d2, k, dim=1, largest=False, sorted=True)
+                idx.append(i + s)
+                dist.append(d.clamp_min(0).sqrt())
+            cache[key] = (torch.cat(idx, 0), torch.cat(dist, 0))
+        return cache[key]
+
+    def fps(xyz, offset, new_offset):
+        seg, new_seg = ref.segments(offset), ref.segments(new_offset)
+        n, m = seg[0][1] - seg[0][0], new_seg[0][1] - new_seg[0][0]
+        if any(e - s != n for s, e in seg) or any(e - s != m for s, e in new_seg):
+            return ref_fps(xyz, offset, new_offset)  # unequal clouds: one at a time
+        p = xyz.reshape(len(seg), n, 3)
+        rows = torch.arange(len(seg))
+        min_d2 = torch.full((len(seg), n), 1e10, dtype=p.dtype)
+        last = torch.zeros(len(seg), dtype=torch.int64)
+        picks = [last]
+        for _ in range(1, m):
+            min_d2 = torch.minimum(min_d2, ((p - p[rows, last][:, None, :]) ** 2).sum(-1))
+            last = torch.argmax(min_d2, dim=1)
+            picks.append(last)
+        return (torch.stack(picks, 1) + rows[:, None] * n).reshape(-1)
+
+    ref_fps = ref.fps
+    ref.knn = knn
+    ref.fps = fps
+    ref.PointTransformerLayer.knn = staticmethod(knn)
+    return cache
 
 
 class ConvNormBlock3d(nn.Module):
@@ -71,6 +116,8 @@ def main():
     ap.add_argument("--points", type=int, default=2048)
     ap.add_argument("--reps", type=int, default=5)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--reference", choices=["as-written", "fair"], default="fair",
+                    help="point nets: the reference's own kNN/FPS, or sfa's algorithm (one kNN per level)")
     a = ap.parse_args()
     torch.set_num_threads(a.threads)
     torch.manual_seed(0)
@@ -80,7 +127,9 @@ def main():
     point_net = a.net in ("hold", "push")
     B = a.batch or (4 if point_net else 2)
     if point_net:
-        ref.PointTransformerLayer.knn = staticmethod(topk_knn)
+        knn_cache = fair_point_ops() if a.reference == "fair" else {}
+        if a.reference == "as-written":
+            ref.PointTransformerLayer.knn = staticmethod(topk_knn)
         pt = preset[a.net]["point_transformer"]
         cin = 17 if a.net == "push" else 16
         model = ref.PointTransformerSeg(cin, 1 if a.net == "hold" else 3, pt["planes"], pt["blocks"], pt["strides"],
@@ -92,6 +141,7 @@ def main():
         hold_t = (torch.rand(B * n) < 0.6).float()
         flow_t = (torch.rand(B * n, 3) - 0.5) * 0.2
     else:
+        knn_cache = {}
         widths = preset[a.net]["unet"]["widths"]
         cin, cout = (21, 7) if a.net == "aggregation" else (14, 5)
         model = UNet3d(cin, cout, widths).float().train()
@@ -110,6 +160,7 @@ def main():
         return (t * m).sum() / m.expand_as(t).sum().clamp_min(1)
 
     def step():
+        knn_cache.clear()
         opt.zero_grad()
         if a.net == "hold":
             loss = F.binary_cross_entropy_with_logits(model(p, x, o).reshape(-1), hold_t)

@@ -2,13 +2,15 @@
 # Benchmarks (not tests). Each prints BENCH lines comparing sfa with a reference measured in the same run.
 #   scripts/bench.sh gemm      sfa matmul vs OpenBLAS cblas_sgemm, 256..2048, 2 threads
 #   scripts/bench.sh pt        PointTransformerBlock fwd+bwd, C = 32 and 128, n = 2048, k = 16, vs PyTorch
-#   scripts/bench.sh conv3d    Conv3d 3x3x3 fwd+bwd, batch 1, 48^3 and 96^3, 21->16 and 32->32, vs PyTorch
+#   scripts/bench.sh conv3d    Conv3d 3x3x3 fwd+bwd, batch 1, 48^3 and 96^3, 21->16 and 32->32, vs PyTorch (both
+#                              through autograd with fresh tensors; a second line: sfa's kernels alone)
 #   scripts/bench.sh observe   4 views 256x256 render + fusion + normals + FPS + voxels of a 3-part object (obs/s)
 #   scripts/bench.sh datagen   sfa datagen runs with the cpu-small and paper presets: steps/s and MB per episode
 #   scripts/bench.sh train     training step (fwd+bwd+AdamW) samples/s per net, cpu-small vs PyTorch, and paper
 #   scripts/bench.sh sparse    sparse 3x3x3 conv vs sfa dense vs PyTorch dense on real V_t (48^3, 96^3), and the
 #                              paper-preset training step of each volume net, backend sparse vs dense
 #   scripts/bench.sh infer     seconds per interaction step of the learned loop, cpu-small and paper presets
+#   scripts/bench.sh real_objects  load + push of the real PartNet-Mobility objects vs procedural ones (ms, ratio)
 #   scripts/bench.sh all       every benchmark below
 # Builds build/bench/* first (Release, -O3 -march=native). Threads: SFA_THREADS (default 2).
 set -euo pipefail
@@ -56,9 +58,11 @@ run_conv3d() {
       sfa=$("$bdir"/bench/bench_conv3d --res "$res" --cin "$1" --cout "$2" --reps 5 | grep '^sfa_s=')
       torch=$(/usr/bin/python3 bench/torch_conv3d.py --res "$res" --cin "$1" --cout "$2" --reps 5 \
               --threads "$THREADS" | grep '^torch_s=')
+      # Headline: both through autograd with fresh tensors; second line: sfa's kernels alone on preallocated buffers.
       awk -v n="conv3d-$res-$1-$2" -v a="$sfa" -v b="$torch" 'BEGIN {
-        split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa_s cpu_s sfa_gflops peak_rss_mb at 2 4 6 8; y: 2 4 6
-        printf "BENCH %s sfa_s=%s torch_s=%s speedup=%.2f sfa_gflops=%s peak_rss_mb=%s\n", n, x[2], y[2], y[2] / x[2], x[6], x[8];
+        split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa_s cpu_s sfa_gflops kernel_s kernel_cpu_s rss at 2..12
+        printf "BENCH %s sfa_s=%s torch_s=%s speedup=%.2f sfa_gflops=%s peak_rss_mb=%s (both through autograd, fresh tensors)\n", n, x[2], y[2], y[2] / x[2], x[6], x[12];
+        printf "BENCH %s-kernels sfa_kernel_s=%s torch_s=%s speedup=%.2f (sfa kernels alone, preallocated buffers)\n", n, x[8], y[2], y[2] / x[8];
         printf "# %s cpu: sfa_cpu_s=%s torch_cpu_s=%s cpu_speedup=%.2f torch_peak_rss_mb=%s\n", n, x[4], y[4], y[4] / x[4], y[6] }'
     done
   done
@@ -85,19 +89,27 @@ run_datagen() {
 
 # One training step (forward + the trainer's loss + backward + AdamW) per net in sfa (bench/bench_train.cpp) and in
 # PyTorch (bench/torch_train.py, same architecture from the same preset YAML, same batch), same threads. The
-# cpu-small preset is compared with PyTorch; the paper preset is timed in sfa only (PyTorch's plain kNN and the
-# 96^3 U-Net would take minutes per step). The comment line gives process-CPU rates, steadier under load.
+# headline `speedup` of the point nets is against the fair reference (sfa's algorithm in PyTorch: one kNN per
+# level, FPS vectorised over the batch); `speedup_vs_as_written` against the reference's own algorithm (a kNN per
+# layer, full-sort kNN in grouping and interpolation, FPS one cloud at a time). The cpu-small preset is compared
+# with PyTorch; the paper preset is timed in sfa only (the 96^3 U-Net would take minutes per step in PyTorch). The
+# comment line gives process-CPU rates, steadier under load.
 run_train() {
-  local bdir=${SFA_BENCH_BUILD_DIR:-build} net sfa torch reps
+  local bdir=${SFA_BENCH_BUILD_DIR:-build} net sfa torch written reps
   cmake --build "$bdir" -j 2 --target bench_train >/dev/null
   for net in hold push aggregation joint; do
     sfa=$("$bdir"/bench/bench_train --net "$net" --preset configs/models/cpu-small.yaml --reps 3 --threads "$THREADS" |
           grep '^sfa_samples_per_s=')
     torch=$(/usr/bin/python3 bench/torch_train.py --net "$net" --preset configs/models/cpu-small.yaml --reps 3 \
-            --threads "$THREADS" | grep '^torch_samples_per_s=')
-    awk -v n="train-$net-cpu-small" -v a="$sfa" -v b="$torch" 'BEGIN {
-      split(a, x, /[ =]/); split(b, y, /[ =]/);  # x: sfa, cpu, rss at 2 4 6; y: torch, cpu, rss at 2 4 6
-      printf "BENCH %s sfa_samples_per_s=%s torch_samples_per_s=%s speedup=%.2f peak_rss_mb=%s\n", n, x[2], y[2], x[2] / y[2], x[6];
+            --threads "$THREADS" --reference fair | grep '^torch_samples_per_s=')
+    written=$torch
+    case "$net" in hold|push)
+      written=$(/usr/bin/python3 bench/torch_train.py --net "$net" --preset configs/models/cpu-small.yaml --reps 3 \
+                --threads "$THREADS" --reference as-written | grep '^torch_samples_per_s=') ;;
+    esac
+    awk -v n="train-$net-cpu-small" -v a="$sfa" -v b="$torch" -v c="$written" 'BEGIN {
+      split(a, x, /[ =]/); split(b, y, /[ =]/); split(c, z, /[ =]/);  # sfa, cpu, rss at 2 4 6
+      printf "BENCH %s sfa_samples_per_s=%s torch_samples_per_s=%s speedup=%.2f torch_as_written_samples_per_s=%s speedup_vs_as_written=%.2f peak_rss_mb=%s\n", n, x[2], y[2], x[2] / y[2], z[2], x[2] / z[2], x[6];
       printf "# %s cpu: sfa_cpu_samples_per_s=%s torch_cpu_samples_per_s=%s cpu_speedup=%.2f torch_peak_rss_mb=%s\n", n, x[4], y[4], x[4] / y[4], y[6] }'
   done
   for net in hold push aggregation joint; do
@@ -157,6 +169,14 @@ run_infer() {
   "$bdir"/bench/bench_infer --steps 3 --threads "$THREADS"
 }
 
+# Loading and pushing the real PartNet-Mobility objects (../shared/partnet-mobility) against procedural objects of
+# the same category in the same run (bench/bench_real_objects.cpp); these were wall-clock assertions in tests.
+run_real_objects() {
+  local bdir=${SFA_BENCH_BUILD_DIR:-build}
+  cmake --build "$bdir" -j 2 --target bench_real_objects >/dev/null
+  "$bdir"/bench/bench_real_objects
+}
+
 case "${1:-}" in
   gemm) run_gemm ;;
   pt) run_pt ;;
@@ -166,6 +186,7 @@ case "${1:-}" in
   observe) run_observe ;;
   datagen) run_datagen ;;
   infer) run_infer ;;
+  real_objects) run_real_objects ;;
   all) run_gemm; run_pt; run_conv3d; run_observe; run_datagen; run_train; run_sparse; run_infer ;;
-  *) sed -n '2,14p' "$0"; exit 2 ;;
+  *) sed -n '2,15p' "$0"; exit 2 ;;
 esac

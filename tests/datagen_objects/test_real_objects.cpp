@@ -2,7 +2,6 @@
 // joint types of its URDF, keeps its joints in topological order and lies in [-1,1]^3 at rest.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <map>
 
@@ -35,10 +34,7 @@ TEST_P(RealObjects, LoadsWithJointTypesAndFitsTheCube) {
   const Expected& e = GetParam();
   const auto dir = kRealDir / e.id;
   if (!std::filesystem::exists(dir / "mobility.urdf")) GTEST_SKIP() << "real object folder absent: " << dir;
-  const auto t0 = std::chrono::steady_clock::now();
-  const ArticulatedObject obj = load_object(dir);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(seconds, 2.0) << "loading " << e.id << " took " << seconds << " s";
+  const ArticulatedObject obj = load_object(dir);  // its speed: scripts/bench.sh real_objects
 
   EXPECT_EQ(obj.id, e.id);
   EXPECT_EQ(obj.category, e.category);

@@ -6,8 +6,6 @@
 // 0.05 lever would turn 20x less than a door under the same force.
 #include <gtest/gtest.h>
 
-#include <chrono>
-
 #include "datagen/objects/kinematics.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/sim/simulation.h"
@@ -57,10 +55,7 @@ TEST_P(RealObjectPhysics, EveryMovableJointFollowsAPush) {
     SimConfig config;
     config.push_force = joint.type == JointType::Revolute ? 1.0 / best : 1.0;
     Simulation sim(obj, config);
-    const auto t0 = std::chrono::steady_clock::now();
-    const PushResult r = sim.push(link, best_point, best_dir);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    EXPECT_LT(seconds, 2.0) << joint.name;
+    const PushResult r = sim.push(link, best_point, best_dir);  // its speed: scripts/bench.sh real_objects
     const double threshold = joint.type == JointType::Revolute ? sim.config().moved_revolute
                                                                : sim.config().moved_prismatic;
     const double range = joint.continuous ? 1e9 : joint.upper - joint.lower;

@@ -27,8 +27,8 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 // Seed streams of one inference episode.
 enum Stream : uint64_t { kInitialState = 1, kCameras = 2, kPipeline = 3, kPolicy = 4, kNoise = 1000, kSampling = 2000 };
 
-datagen::VoxelGridSpec grid_spec(const models::VoxelGrid& grid) {
-  datagen::VoxelGridSpec spec;
+core::VoxelGrid grid_spec(const models::VoxelGrid& grid) {
+  core::VoxelGrid spec;
   spec.min = Eigen::Vector3f(grid.min[0], grid.min[1], grid.min[2]);
   spec.extent = grid.extent;
   spec.resolution = static_cast<int>(grid.resolution);
@@ -131,7 +131,7 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
   const Clock::time_point t_start = Clock::now();
   if (opt.steps < 1) throw std::invalid_argument("episode: steps must be >= 1");
   const models::VoxelGrid& grid = nets.grid();
-  const datagen::VoxelGridSpec spec = grid_spec(grid);
+  const core::VoxelGrid spec = grid_spec(grid);
   const int64_t v = grid.resolution;
   const uint64_t seed = opt.seed;
   const int J = static_cast<int>(obj.joints.size());

@@ -9,8 +9,8 @@
 namespace sfa::infer {
 namespace {
 
-datagen::VoxelGridSpec grid_spec(const models::VoxelGrid& grid) {
-  datagen::VoxelGridSpec spec;
+core::VoxelGrid grid_spec(const models::VoxelGrid& grid) {
+  core::VoxelGrid spec;
   spec.min = Eigen::Vector3f(grid.min[0], grid.min[1], grid.min[2]);
   spec.extent = grid.extent;
   spec.resolution = static_cast<int>(grid.resolution);

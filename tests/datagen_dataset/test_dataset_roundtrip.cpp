@@ -106,8 +106,8 @@ TEST(DatasetErrors, WrongVersionTruncatedAndMissingFilesAreClearErrors) {
   EXPECT_NE(e.find(p.string()), std::string::npos) << e;
   EXPECT_NE(e.find("format version 99"), std::string::npos) << e;
   {  // a file of format version 1 (before checksums)
-    h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
-    h5::write_attr(f.id(), "format_version", int64_t{1});
+    core::h5::Handle f(H5Fopen(p.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), H5Fclose);
+    core::h5::write_attr(f.id(), "format_version", int64_t{1});
   }
   e = error_of([&] { DatasetReader r(p); });
   EXPECT_NE(e.find(p.string() + ": dataset format version 1 (written by an older sfa, without checksums), this sfa "

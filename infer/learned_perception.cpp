@@ -33,10 +33,28 @@ OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels
   return c;
 }
 
+const char* joint_readout_name(JointReadout r) { return r == JointReadout::Net ? "net" : "geometric"; }
+
+JointReadout parse_joint_readout(const std::string& name) {
+  if (name == "net") return JointReadout::Net;
+  if (name == "geometric") return JointReadout::Geometric;
+  throw std::invalid_argument("unknown joint read-out '" + name + "' (net or geometric)");
+}
+
+namespace {
+std::shared_ptr<models::AggregationNet> checked(std::shared_ptr<models::AggregationNet> a) {
+  if (!a) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
+  return a;
+}
+}  // namespace
+
 LearnedPerception::LearnedPerception(std::shared_ptr<models::AggregationNet> aggregation,
                                      std::shared_ptr<models::JointNet> joint, const LearnedPerceptionConfig& config)
-    : aggregation_(std::move(aggregation)), joint_(std::move(joint)), config_(config) {
-  if (!aggregation_ || !joint_) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
+    : aggregation_(checked(std::move(aggregation))),
+      joint_(std::move(joint)),
+      config_(config),
+      geometric_(aggregation_->config().grid) {
+  if (!joint_) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
 }
 
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
@@ -63,6 +81,14 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   if (best < 0) return step;
   step.part_label = best;
 
+  if (config_.joint_readout == JointReadout::Geometric) {
+    const PerceptionStep g = geometric_.update(history_prev, prev, cur);
+    if (g.has_joint) {
+      step.has_joint = true;
+      step.joint = g.joint;
+      return step;
+    }
+  }
   const Tensor out = joint_->forward(unsqueeze(models::make_joint_input(prev.voxels, cur.voxels), 0));
   std::vector<float> mask(vol, 0.0f);
   for (int64_t x = 0; x < vol; ++x) mask[x] = lab[x] == best ? 1.0f : 0.0f;

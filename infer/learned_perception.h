@@ -9,15 +9,26 @@
 #pragma once
 #include <memory>
 
+#include "infer/heuristic_perception.h"
 #include "infer/perception.h"
 #include "models/volume_nets.h"
 
 namespace sfa::infer {
 
+// Where the step's joint comes from once the aggregation net has said which part moved:
+//  * Net (the paper): JointNet's per-voxel type / axis / pivot distance read back over the part's voxels;
+//  * Geometric (this project's deviation, docs/infer.md): the rigid motion of the moved surface between P_{t-1}
+//    and P_t (ICP, the heuristic baseline's registration, infer/heuristic_perception.h) decomposed into a screw
+//    axis; the net's estimate when the registration finds no motion.
+enum class JointReadout { Net, Geometric };
+const char* joint_readout_name(JointReadout r);
+JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric"; throws otherwise
+
 struct LearnedPerceptionConfig {
   double min_changed_fraction = 0.02;
   int min_part_voxels = 4;
   bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
+  JointReadout joint_readout = JointReadout::Geometric;  // measured better on revolute joints (docs/infer.md)
 };
 
 // Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).
@@ -41,6 +52,7 @@ class LearnedPerception : public Perception {
   std::shared_ptr<models::AggregationNet> aggregation_;
   std::shared_ptr<models::JointNet> joint_;
   LearnedPerceptionConfig config_;
+  HeuristicPerception geometric_;
 };
 
 }  // namespace sfa::infer

@@ -4,6 +4,7 @@
 #pragma once
 #include "datagen/cli/commands.h"
 #include "infer/commands.h"
+#include "models/weights_cli.h"
 #include "train/train_cli.h"
 
 namespace CLI { class App; }

@@ -85,6 +85,7 @@ int main(int argc, char** argv) {
   sfa::add_infer_command(app);
   sfa::add_demo_command(app);
   sfa::add_eval_command(app);
+  sfa::add_weights_command(app);
   try {
     app.parse(argc, argv);
     if (app.get_subcommands().empty()) {

@@ -127,7 +127,9 @@ int main(int argc, char** argv) {
     if (net == "hold") {
       loss = train::hold_loss(std::static_pointer_cast<models::HoldNet>(model)->forward(pb), hold_t, 1.0);
     } else if (net == "push") {
-      loss = train::push_loss(std::static_pointer_cast<models::PushNet>(model)->forward(pb), flow_t);
+      // The paper's plain MSE (moving weight 1), as the PyTorch reference.
+      loss = train::push_loss(std::static_pointer_cast<models::PushNet>(model)->forward(pb), flow_t,
+                              Tensor::ones({flow_t.size(0), 1}), 1.0);
     } else if (net == "aggregation") {
       loss = train::aggregation_loss(std::static_pointer_cast<models::AggregationNet>(model)->forward(vin), agg_t,
                                      weights);

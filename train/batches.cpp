@@ -24,13 +24,22 @@ std::string where(const ds::DatasetReader& r, const SampleRef& ref) {
   return r.path() + ": episode " + r.episode_name(ref.episode) + " step " + std::to_string(ref.step);
 }
 
+struct ActionTargets {
+  std::vector<float> hold, flow_move, flow_all, flow_target, moving_target;
+};
+
 void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec, const SampleRef& ref, nn::Rng& rng,
                          std::vector<models::PointInput>& hold_in, std::vector<models::PointInput>& push_in,
-                         std::vector<float>& hold_target, std::vector<float>& flow_target) {
+                         ActionTargets& targets) {
   ds::StepRecord s = read_step(reader, ref.episode, ref.step);
   const size_t n = static_cast<size_t>(reader.header().num_points);
+  const double eps = reader.header().hold_epsilon;
+  const bool use_all = spec.config->action.push_target == PushTarget::FlowAll;
+  if (s.flow_all.size() != s.flow.size())
+    throw std::runtime_error(where(reader, ref) + ": flow_all has " + std::to_string(s.flow_all.size()) +
+                             " values, flow " + std::to_string(s.flow.size()));
   const PointAugment aug = draw_point_augment(spec.config->augment, spec.augment, rng);
-  augment_points(aug, s.points, {s.flow.data()}, n, rng);
+  augment_points(aug, s.points, {s.flow.data(), s.flow_all.data()}, n, rng);
   std::vector<float> history(n * models::kHistoryChannels, 0.0f);
   for (size_t i = 0; i < n; ++i) {
     if (s.label[i] >= models::kHistoryChannels)
@@ -38,22 +47,35 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
                                std::to_string(s.label[i]) + " outside 0..6");
     history[i * models::kHistoryChannels + s.label[i]] = 1.0f;
   }
-  std::vector<size_t> still;
+  auto magnitude = [](const std::vector<float>& f, size_t i) {
+    return std::hypot(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+  };
+  // Hold candidates: still under the move; with flow_all also still under every other undiscovered part's move
+  // (holding a part the target says to push would contradict it).
+  std::vector<size_t> still, still_all;
   size_t least = 0;
   double least_flow = INFINITY;
   for (size_t i = 0; i < n; ++i) {
     if (s.hold[i]) still.push_back(i);
-    const double f = std::hypot(s.flow[3 * i], s.flow[3 * i + 1], s.flow[3 * i + 2]);
+    if (s.hold[i] && magnitude(s.flow_all, i) < eps) still_all.push_back(i);
+    const double f = magnitude(s.flow, i);
     if (f < least_flow) least_flow = f, least = i;
   }
-  const size_t hold = still.empty() ? least : still[rng.randint(static_cast<int64_t>(still.size()))];
+  const std::vector<size_t>& pool = use_all && !still_all.empty() ? still_all : still;
+  const size_t hold = pool.empty() ? least : pool[rng.randint(static_cast<int64_t>(pool.size()))];
   const std::array<float, 3> hold_point{s.points[hold * 9], s.points[hold * 9 + 1], s.points[hold * 9 + 2]};
   const Tensor points = Tensor::from_vector(s.points, {static_cast<int64_t>(n), ds::kPointChannels});
   const Tensor h = Tensor::from_vector(history, {static_cast<int64_t>(n), models::kHistoryChannels});
   hold_in.push_back(models::make_hold_input(points, h));
   push_in.push_back(models::make_push_input(points, h, hold_point));
-  for (size_t i = 0; i < n; ++i) hold_target.push_back(s.hold[i] ? 1.0f : 0.0f);
-  flow_target.insert(flow_target.end(), s.flow.begin(), s.flow.end());
+  const std::vector<float>& target = use_all ? s.flow_all : s.flow;
+  for (size_t i = 0; i < n; ++i) {
+    targets.hold.push_back(s.hold[i] ? 1.0f : 0.0f);
+    targets.moving_target.push_back(magnitude(target, i) >= eps ? 1.0f : 0.0f);
+  }
+  targets.flow_move.insert(targets.flow_move.end(), s.flow.begin(), s.flow.end());
+  targets.flow_all.insert(targets.flow_all.end(), s.flow_all.begin(), s.flow_all.end());
+  targets.flow_target.insert(targets.flow_target.end(), target.begin(), target.end());
 }
 
 Tensor dense_features(const ds::SparseVolume& v) {
@@ -95,17 +117,21 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
   if (cfg.task == Task::Action) {
     auto b = std::make_unique<ActionBatch>();
     std::vector<models::PointInput> hold_in, push_in;
-    std::vector<float> hold_target, flow_target;
+    ActionTargets t;
     for (size_t i = 0; i < refs.size(); ++i) {
       nn::Rng rng = rng_of(i);
-      build_action_sample(reader, spec, refs[i], rng, hold_in, push_in, hold_target, flow_target);
+      build_action_sample(reader, spec, refs[i], rng, hold_in, push_in, t);
     }
     b->samples = static_cast<int64_t>(refs.size());
     b->hold_input = models::batch_points(hold_in);
     b->push_input = models::batch_points(push_in);
-    const int64_t N = static_cast<int64_t>(hold_target.size());
-    b->hold_target = Tensor::from_vector(hold_target, {N});
-    b->flow_target = Tensor::from_vector(flow_target, {N, 3});
+    const int64_t N = static_cast<int64_t>(t.hold.size());
+    b->hold_target = Tensor::from_vector(t.hold, {N});
+    b->flow_target = Tensor::from_vector(t.flow_target, {N, 3});
+    b->moving_target = Tensor::from_vector(t.moving_target, {N, 1});
+    b->flow_move = Tensor::from_vector(t.flow_move, {N, 3});
+    b->flow_all = Tensor::from_vector(t.flow_all, {N, 3});
+    b->hold_epsilon = reader.header().hold_epsilon;
     return b;
   }
 

@@ -10,7 +10,17 @@ Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_wei
   return nn::bce_with_logits(logits, hold_target, nn::Reduction::Mean, Tensor::scalar(pos_weight));
 }
 
-Tensor push_loss(const Tensor& flow, const Tensor& flow_target) { return nn::mse_loss(flow, flow_target); }
+Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving, double moving_weight) {
+  if (moving_weight == 1.0) return nn::mse_loss(flow, flow_target);
+  // Sum over all points plus (w - 1) times the sum over the moving ones, over the total weight.
+  const Tensor all = nn::mse_loss(flow, flow_target, nn::Reduction::Sum);
+  const Tensor on_moving = nn::mse_loss(flow, flow_target, nn::Reduction::Sum, moving);
+  double moving_points = 0;
+  const float* m = moving.data<float>();
+  for (int64_t i = 0; i < moving.numel(); ++i) moving_points += m[i] != 0;
+  const double weight = 3.0 * (static_cast<double>(flow.size(0)) + (moving_weight - 1.0) * moving_points);
+  return (all + on_moving * (moving_weight - 1.0)) * (1.0 / weight);
+}
 
 Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights) {
   nn::CrossEntropyOptions o;

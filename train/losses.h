@@ -1,6 +1,7 @@
 // The supervision of paper §III (SPEC §4), as differentiable 0-d losses over a batch:
 //  * hold: BCE with logits vs the hold labels (1 = no flow), positive weight configurable;
-//  * push: MSE vs the ground-truth flow;
+//  * push: MSE vs the target flow, the target's moving points weighted by `moving_weight` (1 = the paper's plain
+//    MSE): sum_i w_i |f_i - g_i|^2 / (3 sum_i w_i), w_i = moving_weight on moving points, 1 elsewhere;
 //  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels);
 //  * joint: BCE on the type logit (target 1 = prismatic), cosine loss on the axis, MSE on the pivot distance —
 //    type and axis only on the moved part's voxels, the pivot distance only there and only for revolute joints.
@@ -13,7 +14,8 @@
 namespace sfa::train {
 
 Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_weight);  // [N], [N]
-Tensor push_loss(const Tensor& flow, const Tensor& flow_target);                       // [N, 3], [N, 3]
+// flow, flow_target [N, 3]; moving [N, 1] (1 = the target moves there).
+Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving, double moving_weight);
 // logits [B, 7, v, v, v], target int64 [B, v, v, v]
 Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights);
 

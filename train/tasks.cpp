@@ -41,14 +41,14 @@ class ActionTask : public TrainTask {
   }
   std::vector<std::string> loss_names() const override { return {"loss", "hold_bce", "push_mse"}; }
   std::vector<std::string> metric_names() const override {
-    return {"hold_topk_precision", "push_angle_deg", "push_on_moving"};
+    return {"hold_topk_precision", "push_angle_deg", "push_on_moving", "push_angle_all_deg", "push_on_undiscovered"};
   }
   std::vector<Tensor> losses(const Batch& batch) override {
     const ActionBatch& b = as<ActionBatch>(batch, "action");
     last_hold_ = hold_->forward(b.hold_input);
     last_flow_ = push_->forward(b.push_input);
     const Tensor h = hold_loss(last_hold_, b.hold_target, config_.action.hold_pos_weight);
-    const Tensor p = push_loss(last_flow_, b.flow_target);
+    const Tensor p = push_loss(last_flow_, b.flow_target, b.moving_target, config_.action.push_moving_weight);
     return {h + p * config_.action.push_loss_weight, h, p};
   }
   void evaluate(const Batch& batch, MetricTable& table) override {
@@ -58,7 +58,8 @@ class ActionTask : public TrainTask {
     const float* scores = last_hold_.data<float>();
     const float* flow = last_flow_.data<float>();
     const float* labels = b.hold_target.data<float>();
-    const float* gt = b.flow_target.data<float>();
+    const float* gt = b.flow_move.data<float>();
+    const float* gt_all = b.flow_all.data<float>();
     int64_t begin = 0;
     for (int64_t end : b.hold_input.offsets) {
       const int64_t n = end - begin;
@@ -72,6 +73,10 @@ class ActionTask : public TrainTask {
       const PushOutcome o = best_push(flow + 3 * begin, gt + 3 * begin, n, std::isfinite(still) ? still : 1e30);
       table.add("push_angle_deg", o.angle_deg);
       table.add("push_on_moving", o.on_moving_point ? 1.0 : 0.0);
+      // Against flow_all: a push on any undiscovered part is a good one (SPEC §6), whichever part the move chose.
+      const PushOutcome a = best_push(flow + 3 * begin, gt_all + 3 * begin, n, b.hold_epsilon);
+      table.add("push_angle_all_deg", a.angle_deg);
+      table.add("push_on_undiscovered", a.on_moving_point ? 1.0 : 0.0);
       begin = end;
     }
   }

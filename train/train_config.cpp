@@ -129,6 +129,13 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     positive(o, "hold_pos_weight", c.action.hold_pos_weight);
     o.get("push_loss_weight", c.action.push_loss_weight);
     non_negative(o, "push_loss_weight", c.action.push_loss_weight);
+    std::string target = "move";
+    o.get("push_target", target);
+    if (target == "move") c.action.push_target = PushTarget::Move;
+    else if (target == "flow_all") c.action.push_target = PushTarget::FlowAll;
+    else o.fail("push_target", "must be move or flow_all, got '" + target + "'");
+    o.get("push_moving_weight", c.action.push_moving_weight);
+    positive(o, "push_moving_weight", c.action.push_moving_weight);
     o.get("top_k", c.action.top_k);
     if (c.action.top_k < 1) o.fail("top_k", "must be >= 1");
     o.finish();

@@ -37,9 +37,15 @@ struct AugmentConfig {
   double color_jitter = 0.05; // per sample: rgb * (1 + u) + w, u, w ~ U(-c, c) per channel, clamped to [0, 1]
 };
 
+// Which flow the push net regresses (train/README.md "Supervision"): the move's flow (paper) or `flow_all`, every
+// undiscovered part's own flow (any of them is a good push, SPEC §6).
+enum class PushTarget { Move, FlowAll };
+
 struct ActionLossConfig {
   double hold_pos_weight = 1.0;   // BCE pos_weight of the hold labels
   double push_loss_weight = 1.0;  // total = hold BCE + push_loss_weight * push MSE
+  PushTarget push_target = PushTarget::Move;
+  double push_moving_weight = 1.0;  // MSE weight of the target's moving points (1 = the paper's plain MSE)
   int64_t top_k = 100;            // metric: precision of the top-k hold scores (SPEC §4's k)
 };
 

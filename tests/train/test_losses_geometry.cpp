@@ -26,7 +26,23 @@ TEST(TrainLosses, HoldBceWithPositiveWeight) {
 TEST(TrainLosses, PushMse) {
   const Tensor flow = Tensor::from_vector<float>({1, 0, 0, 0, 2, 0}, {2, 3});
   const Tensor gt = Tensor::from_vector<float>({0, 0, 0, 0, 1, 0}, {2, 3});
-  EXPECT_NEAR(push_loss(flow, gt).item(), 2.0 / 6.0, 1e-7);
+  const Tensor moving = Tensor::from_vector<float>({0, 1}, {2, 1});
+  EXPECT_NEAR(push_loss(flow, gt, moving, 1.0).item(), 2.0 / 6.0, 1e-7);
+}
+
+TEST(TrainLosses, PushMseWeightsMovingPoints) {
+  // Point 0 still (squared error 1), point 1 moving (squared error 1 + 4 = 5), weight 4 on the moving one:
+  // (1 * 1 + 4 * 5) / (3 * (1 + 4)) = 21 / 15.
+  const Tensor flow = Tensor::from_vector<float>({1, 0, 0, 0, 2, 2}, {2, 3});
+  const Tensor gt = Tensor::from_vector<float>({0, 0, 0, 0, 1, 0}, {2, 3});
+  const Tensor moving = Tensor::from_vector<float>({0, 1}, {2, 1});
+  EXPECT_NEAR(push_loss(flow, gt, moving, 4.0).item(), 21.0 / 15.0, 1e-6);
+  // Gradient of the weighted loss at point 1, x: 2 * 4 * (0 - 0) / 15 = 0; y: 2 * 4 * (2 - 1) / 15.
+  Tensor f = flow.detach();
+  f.set_requires_grad(true);
+  push_loss(f, gt, moving, 4.0).backward();
+  EXPECT_NEAR(f.grad().data<float>()[4], 8.0 / 15.0, 1e-6);
+  EXPECT_NEAR(f.grad().data<float>()[0], 2.0 / 15.0, 1e-6);
 }
 
 TEST(TrainLosses, AggregationClassWeights) {

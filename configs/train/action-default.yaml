@@ -1,0 +1,29 @@
+# Training config of the shipped hold + push nets (scripts/train-default.sh, docs/training.md): cpu-small with
+# the flow_all push target and moving-point weighting (train/README.md) on 400 training episodes.
+task: action
+model: ../models/cpu-small.yaml   # model preset, relative to this file
+seed: 0                           # --seed overrides
+epochs: 8
+batch_size: 4                     # point clouds per step
+max_train_samples: 0              # per epoch; 0 = every sample of --data
+max_val_samples: 200              # 0 = every sample of --val
+prefetch: 2                       # batches the loader thread keeps ready
+checkpoint_every: 200             # steps; also after every epoch
+optimizer:
+  kind: adamw                     # sgd | adam | adamw
+  lr: 0.001
+  weight_decay: 0.0001
+  grad_clip: 1.0                  # max global gradient norm; 0 = off
+schedule:
+  kind: cosine                    # constant | cosine | step (per epoch)
+  min_lr: 0.00001
+augment:
+  rotate_z: true                  # any angle about Z for points
+  jitter: 0.005                   # xyz noise std
+  color_jitter: 0.05
+action:
+  hold_pos_weight: 1.0            # BCE pos_weight of the no-flow (hold) labels
+  push_loss_weight: 1.0           # loss = hold BCE + w * push MSE
+  push_target: flow_all           # move (paper: the move's flow) | flow_all (every undiscovered part's flow)
+  push_moving_weight: 4.0         # MSE weight of the target's moving points (1 = the paper's plain MSE)
+  top_k: 100                      # hold metric: precision of the top-k scores

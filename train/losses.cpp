@@ -32,7 +32,8 @@ Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::a
 JointLoss joint_loss(const Tensor& output, const JointTargets& t, const JointLossConfig& w) {
   const models::JointPrediction p = models::split_joint_output(output);
   JointLoss l;
-  l.type = nn::bce_with_logits(p.type_logit, t.type, nn::Reduction::Mean, Tensor(), t.part_mask);
+  const Tensor pos_weight = w.type_pos_weight == 1.0 ? Tensor() : Tensor::scalar(w.type_pos_weight);
+  l.type = nn::bce_with_logits(p.type_logit, t.type, nn::Reduction::Mean, pos_weight, t.part_mask);
   l.axis = nn::cosine_loss(p.axis, t.axis, 1, squeeze(t.part_mask, 1));
   l.pivot = nn::mse_loss(p.pivot_distance, t.distance, nn::Reduction::Mean, t.pivot_mask);
   l.total = l.type * w.type_weight + l.axis * w.axis_weight + l.pivot * w.pivot_weight;

@@ -3,7 +3,8 @@
 //  * push: MSE vs the target flow, the target's moving points weighted by `moving_weight` (1 = the paper's plain
 //    MSE): sum_i w_i |f_i - g_i|^2 / (3 sum_i w_i), w_i = moving_weight on moving points, 1 elsewhere;
 //  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels);
-//  * joint: BCE on the type logit (target 1 = prismatic), cosine loss on the axis, MSE on the pivot distance —
+//  * joint: BCE on the type logit (target 1 = prismatic, pos_weight type_pos_weight: most moves are revolute),
+//    cosine loss on the axis, MSE on the pivot distance —
 //    type and axis only on the moved part's voxels, the pivot distance only there and only for revolute joints.
 #pragma once
 #include <array>

@@ -159,6 +159,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     non_negative(o, "axis_weight", c.joint.axis_weight);
     o.get("pivot_weight", c.joint.pivot_weight);
     non_negative(o, "pivot_weight", c.joint.pivot_weight);
+    o.get("type_pos_weight", c.joint.type_pos_weight);
+    positive(o, "type_pos_weight", c.joint.type_pos_weight);
     o.finish();
   }
   s.finish();

@@ -56,6 +56,7 @@ struct AggregationLossConfig {
 
 struct JointLossConfig {
   double type_weight = 1.0, axis_weight = 1.0, pivot_weight = 1.0;
+  double type_pos_weight = 1.0;  // BCE pos_weight of prismatic voxels (1 = the paper's plain BCE)
 };
 
 struct TrainConfig {

@@ -25,3 +25,4 @@ joint:
   type_weight: 1.0                # BCE on the type logit (moved part's voxels)
   axis_weight: 1.0                # cosine loss on the axis (moved part's voxels)
   pivot_weight: 1.0               # MSE on the pivot distance (moved part's voxels, revolute only)
+  type_pos_weight: 4.5            # BCE pos_weight of prismatic voxels: 82 % of the training moves are revolute (1 = paper)

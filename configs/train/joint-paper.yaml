@@ -27,3 +27,4 @@ joint:
   type_weight: 1.0                # BCE on the type logit (moved part's voxels)
   axis_weight: 1.0                # cosine loss on the axis (moved part's voxels)
   pivot_weight: 1.0               # MSE on the pivot distance (moved part's voxels, revolute only)
+  type_pos_weight: 1.0            # plain BCE, as the paper

@@ -203,3 +203,16 @@ TEST(TrainAugment, PointRotationTurnsPointsNormalsAndFlow) {
   EXPECT_NEAR(flow[1], 0, 1e-6);
   EXPECT_FLOAT_EQ(pts[6], 0.2f);  // identity colour jitter
 }
+
+TEST(TrainLosses, JointTypePositiveWeight) {
+  // The moved part is prismatic (target 1) at logit 0: pos_weight 3 gives 3 ln 2 and gradient 3 (sigmoid(0) - 1).
+  JointLossConfig w;
+  w.type_pos_weight = 3;
+  Tensor out = joint_output(5.0f);
+  out.set_requires_grad();
+  const JointLoss l = joint_loss(out, joint_targets(), w);
+  EXPECT_NEAR(l.type.item(), 3 * std::log(2.0), 1e-6);
+  l.type.backward();
+  EXPECT_NEAR(out.grad().at({0, 0, 0, 0, 0}), -1.5, 1e-6);
+  EXPECT_EQ(out.grad().at({0, 0, 0, 0, 1}), 0.0);
+}

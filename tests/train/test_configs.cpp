@@ -67,13 +67,22 @@ TEST(Configs, EveryModelPresetLoadsAndValidates) {
 TEST(Configs, EveryTrainConfigLoadsWithItsModelPreset) {
   std::map<std::string, train::TrainConfig> by_name;
   EXPECT_EQ(load_all("train", [&](const fs::path& p) { by_name[p.stem()] = train::load_train_config(p.string()); }),
-            6);
+            9);
   for (const std::string net : {"action", "aggregation", "joint"})
     for (const std::string preset : {"cpu-small", "paper"}) {
       const std::string name = net + "-" + preset;
       ASSERT_TRUE(by_name.count(name)) << name;
       EXPECT_EQ(fs::path(by_name[name].model_preset).filename(), preset + ".yaml") << name;
     }
+  // The shipped weights' recipe (scripts/train-default.sh) trains the cpu-small nets.
+  for (const std::string net : {"action", "aggregation", "joint"}) {
+    ASSERT_TRUE(by_name.count(net + "-default")) << net;
+    EXPECT_EQ(fs::path(by_name[net + "-default"].model_preset).filename(), "cpu-small.yaml") << net;
+  }
+  EXPECT_EQ(by_name["action-default"].action.push_target, train::PushTarget::FlowAll);
+  EXPECT_EQ(by_name["action-paper"].action.push_target, train::PushTarget::Move);
+  EXPECT_EQ(by_name["action-paper"].action.push_moving_weight, 1.0);
+  EXPECT_EQ(by_name["joint-paper"].joint.type_pos_weight, 1.0);
 }
 
 }  // namespace

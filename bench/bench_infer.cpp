@@ -1,6 +1,8 @@
 // Inference speed (issue "infer", SPEC §7): seconds per interaction step of the learned loop (infer/episode.h) on
 // a procedural object, for the cpu-small and the paper presets, with the share of each stage, the mesh extraction
-// time and the peak memory. The nets have random weights (the time does not depend on the values). Prints
+// time and the peak memory. cpu-small runs the shipped weights (weights/, so parts are found and meshed); the
+// paper preset has no trained weights and runs random ones (the nets' time does not depend on the values, but no
+// part channel reaches the mesh level, so its mesh_s is that of empty meshes). Prints
 //   BENCH infer preset=<p> s_per_step=.. goal_s=<2 | 10> ratio_to_goal=<s_per_step / goal> mesh_s=.. peak_rss_mb=..
 //         nets_share=.. sim_share=.. observe_share=.. mesh_share=..
 // (nets = the hold/push nets of the policy + the aggregation/joint nets of perception; the shares are of the
@@ -20,6 +22,7 @@
 #include "datagen/objects/load_object.h"
 #include "datagen/procedural/categories.h"
 #include "infer/episode.h"
+#include "infer/inference_nets.h"
 #include "models/model_io.h"
 
 namespace fs = std::filesystem;
@@ -47,12 +50,18 @@ int main(int argc, char** argv) try {
     const models::ModelPreset mp = models::load_model_preset("configs/models/" + preset + ".yaml");
     nn::Rng rng(1);
     infer::InferenceNets nets;
-    nets.hold = std::dynamic_pointer_cast<models::HoldNet>(models::build_model(mp.hold, rng));
-    nets.push = std::dynamic_pointer_cast<models::PushNet>(models::build_model(mp.push, rng));
-    nets.aggregation = std::dynamic_pointer_cast<models::AggregationNet>(models::build_model(mp.aggregation, rng));
-    nets.joint = std::dynamic_pointer_cast<models::JointNet>(models::build_model(mp.joint, rng));
-    for (models::Net* n : std::initializer_list<models::Net*>{nets.hold.get(), nets.push.get(), nets.aggregation.get(), nets.joint.get()})
-      n->eval();
+    const bool shipped = preset == "cpu-small" && fs::is_regular_file("weights/hold.h5");
+    if (shipped) {
+      nets = infer::load_inference_nets("weights");
+    } else {
+      nets.hold = std::dynamic_pointer_cast<models::HoldNet>(models::build_model(mp.hold, rng));
+      nets.push = std::dynamic_pointer_cast<models::PushNet>(models::build_model(mp.push, rng));
+      nets.aggregation = std::dynamic_pointer_cast<models::AggregationNet>(models::build_model(mp.aggregation, rng));
+      nets.joint = std::dynamic_pointer_cast<models::JointNet>(models::build_model(mp.joint, rng));
+      for (models::Net* n : std::initializer_list<models::Net*>{nets.hold.get(), nets.push.get(), nets.aggregation.get(),
+                                                                nets.joint.get()})
+        n->eval();
+    }
     infer::EpisodeOptions opt;
     infer::apply_datagen_config(datagen::load_datagen_config("configs/datagen/" + preset + ".yaml"), opt);
     opt.steps = steps;
@@ -70,9 +79,9 @@ int main(int argc, char** argv) try {
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
     std::printf("BENCH infer preset=%s s_per_step=%.3f goal_s=%.0f ratio_to_goal=%.2f mesh_s=%.3f peak_rss_mb=%.0f "
-                "nets_share=%.2f sim_share=%.2f observe_share=%.2f mesh_share=%.2f steps=%d\n",
+                "nets_share=%.2f sim_share=%.2f observe_share=%.2f mesh_share=%.2f steps=%d weights=%s\n",
                 preset.c_str(), per_step, goal, per_step / goal, r.seconds_model, ru.ru_maxrss / 1024.0, nets_s / total,
-                sim_s / total, obs_s / total, r.seconds_model / total, steps);
+                sim_s / total, obs_s / total, r.seconds_model / total, steps, shipped ? "shipped" : "random");
     std::fflush(stdout);
   }
   fs::remove_all(dir);

@@ -160,13 +160,13 @@ run_sparse() {
   done
 }
 
-# The learned interaction-perception loop (bench/bench_infer.cpp) on a procedural cabinet, cpu-small and paper
-# presets (random weights): seconds per step against the goal (2 s cpu-small, 10 s paper), mesh time, peak memory
+# The learned interaction-perception loop (bench/bench_infer.cpp) on a procedural Microwave, cpu-small (shipped weights) and paper
+# (random weights) presets: seconds per step against the goal (2 s cpu-small, 10 s paper), mesh time, peak memory
 # and the share of each stage.
 run_infer() {
   local bdir=${SFA_BENCH_BUILD_DIR:-build}
   cmake --build "$bdir" -j 2 --target bench_infer >/dev/null
-  "$bdir"/bench/bench_infer --steps 3 --threads "$THREADS"
+  "$bdir"/bench/bench_infer --steps 3 --category Microwave --threads "$THREADS"
 }
 
 # Loading and pushing the real PartNet-Mobility objects (../shared/partnet-mobility) against procedural objects of

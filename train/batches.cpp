@@ -173,7 +173,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     const std::array<float, 3> ax = rotate_z(m.axis, turn), pv = rotate_z(m.pivot, turn);
     JointTruth truth;
     truth.type = m.joint_type;
-    truth.axis = canonical_axis({ax[0], ax[1], ax[2]});
+    truth.axis = models::canonical_axis({ax[0], ax[1], ax[2]});
     truth.pivot = {pv[0], pv[1], pv[2]};
     const ds::SparseVolume ht = augment_volume(aug, cur.history);
     if (m.label >= 2) {  // label 1 = the base and untracked parts: nothing to single out
@@ -188,7 +188,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
         for (int a = 0; a < 3; ++a) axis[(s * 3 + a) * vol + x] = static_cast<float>(truth.axis[a]);
         if (m.joint_type == 0) {
           pivot_mask[s * vol + x] = 1.0f;
-          dist[s * vol + x] = static_cast<float>(distance_to_line(c, truth.pivot, truth.axis));
+          dist[s * vol + x] = static_cast<float>(models::distance_to_line(c, truth.pivot, truth.axis));
         }
       }
     }

@@ -22,15 +22,7 @@
 
 namespace sfa::train {
 
-// The joint geometry lives in models/ (inference reads joints back with it too).
-using models::Vec3;
-using models::JointEstimate;
-using models::estimate_joint;
-using models::canonical_axis;
-using models::distance_to_line;
-using models::line_distance;
-using models::axis_angle_deg;
-using models::pivot_from_distances;
+using models::Vec3;  // the joint geometry lives in models/ (inference reads joints back with it too)
 
 struct Batch {
   virtual ~Batch() = default;

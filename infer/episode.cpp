@@ -27,14 +27,6 @@ double seconds_since(Clock::time_point t0) { return std::chrono::duration<double
 // Seed streams of one inference episode.
 enum Stream : uint64_t { kInitialState = 1, kCameras = 2, kPipeline = 3, kPolicy = 4, kNoise = 1000, kSampling = 2000 };
 
-core::VoxelGrid grid_spec(const models::VoxelGrid& grid) {
-  core::VoxelGrid spec;
-  spec.min = Eigen::Vector3f(grid.min[0], grid.min[1], grid.min[2]);
-  spec.extent = grid.extent;
-  spec.resolution = static_cast<int>(grid.resolution);
-  return spec;
-}
-
 std::vector<int32_t> dense_labels(const datagen::dataset::SparseVolume& s, int64_t v) {
   std::vector<int32_t> out(v * v * v, 0);
   for (size_t m = 0; m < s.size(); ++m)
@@ -131,7 +123,6 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
   const Clock::time_point t_start = Clock::now();
   if (opt.steps < 1) throw std::invalid_argument("episode: steps must be >= 1");
   const models::VoxelGrid& grid = nets.grid();
-  const core::VoxelGrid spec = grid_spec(grid);
   const int64_t v = grid.resolution;
   const uint64_t seed = opt.seed;
   const int J = static_cast<int>(obj.joints.size());
@@ -193,7 +184,7 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
       throw std::runtime_error("object '" + obj.id + "' step " + std::to_string(t) + ": " + e.what());
     }
     seen.add(obs.dense, poses);
-    res.step_truth_labels.push_back(dense_labels(seen.volume(poses, link_part, spec), v));
+    res.step_truth_labels.push_back(dense_labels(seen.volume(poses, link_part, grid), v));
     const Frame frame = frame_from_observation(obs, grid);
     if (rec) rec->seconds_observe = seconds_since(t0);
     const Clock::time_point t1 = Clock::now();

@@ -9,14 +9,6 @@
 namespace sfa::infer {
 namespace {
 
-core::VoxelGrid grid_spec(const models::VoxelGrid& grid) {
-  core::VoxelGrid spec;
-  spec.min = Eigen::Vector3f(grid.min[0], grid.min[1], grid.min[2]);
-  spec.extent = grid.extent;
-  spec.resolution = static_cast<int>(grid.resolution);
-  return spec;
-}
-
 // Eight far cameras on the cube's corners around `centre`; each point "was seen" by the one of its octant, so
 // estimate_normals orients its normal outwards.
 std::vector<datagen::Camera> octant_cameras(const Eigen::Vector3f& centre) {
@@ -32,7 +24,7 @@ std::vector<datagen::Camera> octant_cameras(const Eigen::Vector3f& centre) {
 }  // namespace
 
 Tensor voxel_frame(const datagen::LabeledCloud& cloud, const models::VoxelGrid& grid) {
-  const datagen::SparseVoxels voxels = datagen::voxelize(cloud, grid_spec(grid));
+  const datagen::SparseVoxels voxels = datagen::voxelize(cloud, grid);
   return models::densify_features_linear(voxels.index, voxels.features, datagen::kVoxelFeatures, grid.resolution);
 }
 

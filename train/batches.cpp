@@ -25,7 +25,8 @@ std::string where(const ds::DatasetReader& r, const SampleRef& ref) {
 }
 
 struct ActionTargets {
-  std::vector<float> hold, flow_move, flow_all, flow_target, moving_target;
+  std::vector<float> hold, flow_move, flow_all, flow_target, moving_target, target_reversible, push_flow,
+      push_reversible;
 };
 
 void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec, const SampleRef& ref, nn::Rng& rng,
@@ -34,12 +35,12 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
   ds::StepRecord s = read_step(reader, ref.episode, ref.step);
   const size_t n = static_cast<size_t>(reader.header().num_points);
   const double eps = reader.header().hold_epsilon;
-  const bool use_all = spec.config->action.push_target == PushTarget::FlowAll;
-  if (s.flow_all.size() != s.flow.size())
-    throw std::runtime_error(where(reader, ref) + ": flow_all has " + std::to_string(s.flow_all.size()) +
-                             " values, flow " + std::to_string(s.flow.size()));
+  const PushTarget kind = spec.config->action.push_target;
+  if (s.flow_all.size() != s.flow.size() || s.push_flow.size() != s.flow.size() || s.push_reversible.size() != n)
+    throw std::runtime_error(where(reader, ref) + ": flow_all / push_flow / push_reversible do not match flow's " +
+                             std::to_string(s.flow.size() / 3) + " points");
   const PointAugment aug = draw_point_augment(spec.config->augment, spec.augment, rng);
-  augment_points(aug, s.points, {s.flow.data(), s.flow_all.data()}, n, rng);
+  augment_points(aug, s.points, {s.flow.data(), s.flow_all.data(), s.push_flow.data()}, n, rng);
   std::vector<float> history(n * models::kHistoryChannels, 0.0f);
   for (size_t i = 0; i < n; ++i) {
     if (s.label[i] >= models::kHistoryChannels)
@@ -50,29 +51,33 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
   auto magnitude = [](const std::vector<float>& f, size_t i) {
     return std::hypot(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
   };
-  // Hold candidates: still under the move; with flow_all also still under every other undiscovered part's move
-  // (holding a part the target says to push would contradict it).
-  std::vector<size_t> still, still_all;
+  const std::vector<float>& target =
+      kind == PushTarget::Canonical ? s.push_flow : kind == PushTarget::FlowAll ? s.flow_all : s.flow;
+  // Hold candidates: still under the move; with flow_all / canonical also still under the target (holding a part
+  // the target says to push would contradict it).
+  std::vector<size_t> still, still_target;
   size_t least = 0;
   double least_flow = INFINITY;
   for (size_t i = 0; i < n; ++i) {
     if (s.hold[i]) still.push_back(i);
-    if (s.hold[i] && magnitude(s.flow_all, i) < eps) still_all.push_back(i);
+    if (s.hold[i] && magnitude(target, i) < eps) still_target.push_back(i);
     const double f = magnitude(s.flow, i);
     if (f < least_flow) least_flow = f, least = i;
   }
-  const std::vector<size_t>& pool = use_all && !still_all.empty() ? still_all : still;
+  const std::vector<size_t>& pool = kind != PushTarget::Move && !still_target.empty() ? still_target : still;
   const size_t hold = pool.empty() ? least : pool[rng.randint(static_cast<int64_t>(pool.size()))];
   const std::array<float, 3> hold_point{s.points[hold * 9], s.points[hold * 9 + 1], s.points[hold * 9 + 2]};
   const Tensor points = Tensor::from_vector(s.points, {static_cast<int64_t>(n), ds::kPointChannels});
   const Tensor h = Tensor::from_vector(history, {static_cast<int64_t>(n), models::kHistoryChannels});
   hold_in.push_back(models::make_hold_input(points, h));
   push_in.push_back(models::make_push_input(points, h, hold_point));
-  const std::vector<float>& target = use_all ? s.flow_all : s.flow;
   for (size_t i = 0; i < n; ++i) {
     targets.hold.push_back(s.hold[i] ? 1.0f : 0.0f);
     targets.moving_target.push_back(magnitude(target, i) >= eps ? 1.0f : 0.0f);
+    targets.target_reversible.push_back(kind == PushTarget::Canonical && s.push_reversible[i] ? 1.0f : 0.0f);
+    targets.push_reversible.push_back(s.push_reversible[i] ? 1.0f : 0.0f);
   }
+  targets.push_flow.insert(targets.push_flow.end(), s.push_flow.begin(), s.push_flow.end());
   targets.flow_move.insert(targets.flow_move.end(), s.flow.begin(), s.flow.end());
   targets.flow_all.insert(targets.flow_all.end(), s.flow_all.begin(), s.flow_all.end());
   targets.flow_target.insert(targets.flow_target.end(), target.begin(), target.end());
@@ -131,6 +136,9 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     b->moving_target = Tensor::from_vector(t.moving_target, {N, 1});
     b->flow_move = Tensor::from_vector(t.flow_move, {N, 3});
     b->flow_all = Tensor::from_vector(t.flow_all, {N, 3});
+    b->target_reversible = Tensor::from_vector(t.target_reversible, {N});
+    b->push_flow = Tensor::from_vector(t.push_flow, {N, 3});
+    b->push_reversible = Tensor::from_vector(t.push_reversible, {N});
     b->hold_epsilon = reader.header().hold_epsilon;
     return b;
   }

@@ -2,7 +2,8 @@
 //  * action: P_t ⊕ one-hot of each point's ground-truth history label (the value of H_t^gt at the point,
 //    rotation-invariant so points may turn by any angle), the hold labels, and the push input with the hold point
 //    drawn uniformly among the ground-truth no-flow points (the point of least flow when none has zero flow; with
-//    push_target flow_all among the points that neither the move nor flow_all moves, when there are any);
+//    push_target flow_all / canonical among the points that neither the move nor that target moves, when there
+//    are any);
 //  * aggregation: H_{t-1}^gt (one-hot, optionally mixed with noise) ⊕ V_{t-1} ⊕ V_t, target H_t^gt;
 //  * joint: V_{t-1} ⊕ V_t and the dense per-voxel targets of the move t-1 -> t (train/losses.h).
 // Sample i of a batch draws its augmentation from nn::Rng(core::combine_seed(seed, stream, epoch, position)),
@@ -33,9 +34,11 @@ struct ActionBatch : Batch {
   models::PointBatch hold_input;  // 16 channels
   models::PointBatch push_input;  // 17 channels
   Tensor hold_target;             // [N] float 0/1
-  Tensor flow_target;             // [N, 3] the push net's target: flow_move or flow_all (action.push_target)
+  Tensor flow_target;             // [N, 3] the push net's target: flow_move, flow_all or push_flow (action.push_target)
   Tensor moving_target;           // [N, 1] float: 1 where |flow_target| >= hold_epsilon
-  Tensor flow_move, flow_all;     // [N, 3] both flows, for the metrics
+  Tensor target_reversible;       // [N] float: 1 where either sign of flow_target is right (canonical only, else 0)
+  Tensor flow_move, flow_all;     // [N, 3] the move's and every undiscovered part's drawn flow, for the metrics
+  Tensor push_flow, push_reversible;  // [N, 3], [N]: the canonical target, for the metrics
   double hold_epsilon = 0;        // the dataset's |flow| threshold of "moves"
 };
 

@@ -1,5 +1,9 @@
 #include "train/losses.h"
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include "models/volume_nets.h"
 #include "nn/loss.h"
 #include "tensor/ops.h"
@@ -20,6 +24,25 @@ Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& mo
   for (int64_t i = 0; i < moving.numel(); ++i) moving_points += m[i] != 0;
   const double weight = 3.0 * (static_cast<double>(flow.size(0)) + (moving_weight - 1.0) * moving_points);
   return (all + on_moving * (moving_weight - 1.0)) * (1.0 / weight);
+}
+
+Tensor signed_push_target(const Tensor& flow, const Tensor& flow_target, const Tensor& reversible) {
+  const int64_t N = flow_target.size(0);
+  if (flow.size(0) != N || reversible.numel() != N)
+    throw std::invalid_argument("signed_push_target: " + std::to_string(flow.size(0)) + " predictions, " +
+                                std::to_string(N) + " targets, " + std::to_string(reversible.numel()) + " flags");
+  const float* fp = flow.data<float>();
+  const float* r = reversible.data<float>();
+  const float* t = flow_target.data<float>();
+  std::vector<float> g(t, t + 3 * N);
+  for (int64_t i = 0; i < N; ++i) {
+    if (r[i] == 0) continue;
+    double dot = 0;
+    for (int a = 0; a < 3; ++a) dot += static_cast<double>(fp[3 * i + a]) * g[3 * i + a];
+    if (dot < 0)
+      for (int a = 0; a < 3; ++a) g[3 * i + a] = -g[3 * i + a];
+  }
+  return Tensor::from_vector(g, {N, 3});
 }
 
 Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights) {

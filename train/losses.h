@@ -2,6 +2,8 @@
 //  * hold: BCE with logits vs the hold labels (1 = no flow), positive weight configurable;
 //  * push: MSE vs the target flow, the target's moving points weighted by `moving_weight` (1 = the paper's plain
 //    MSE): sum_i w_i |f_i - g_i|^2 / (3 sum_i w_i), w_i = moving_weight on moving points, 1 elsewhere;
+//    with push_target canonical, a point whose part can move both ways counts with the sign of the target
+//    nearer the prediction (min over ±g: either push direction is right there; signed_push_target);
 //  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels);
 //  * joint: BCE on the type logit (target 1 = prismatic, pos_weight type_pos_weight: most moves are revolute),
 //    cosine loss on the axis, MSE on the pivot distance —
@@ -17,6 +19,9 @@ namespace sfa::train {
 Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_weight);  // [N], [N]
 // flow, flow_target [N, 3]; moving [N, 1] (1 = the target moves there).
 Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving, double moving_weight);
+// flow_target with its sign turned on the rows where `reversible` [N] is 1 and the prediction points away from it
+// (f . g < 0, i.e. |f + g| < |f - g|): the MSE against the result is min over ±g there. A constant (no gradient).
+Tensor signed_push_target(const Tensor& flow, const Tensor& flow_target, const Tensor& reversible);
 // logits [B, 7, v, v, v], target int64 [B, v, v, v]
 Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights);
 

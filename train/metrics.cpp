@@ -20,7 +20,7 @@ double topk_hold_precision(const float* scores, const float* labels, int64_t n, 
   return static_cast<double>(hits) / static_cast<double>(k);
 }
 
-PushOutcome best_push(const float* flow, const float* gt, int64_t n, double still) {
+PushOutcome best_push(const float* flow, const float* gt, int64_t n, double still, const float* reversible) {
   PushOutcome out;
   int64_t best = -1;
   double best_mag = -1;
@@ -36,6 +36,7 @@ PushOutcome best_push(const float* flow, const float* gt, int64_t n, double stil
   out.on_moving_point = true;
   const double c = (f[0] * g[0] + f[1] * g[1] + f[2] * g[2]) / (best_mag * gm);
   out.angle_deg = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
+  if (reversible && reversible[best] != 0) out.angle_deg = std::min(out.angle_deg, 180.0 - out.angle_deg);
   return out;
 }
 

@@ -3,6 +3,7 @@
 //    points, k = min(top_k, n));
 //  * push: the best push is the point with the largest predicted flow; its angle (degrees) to the ground-truth
 //    flow there, 90 when that point does not move (a push on a still point moves nothing), and whether it moves;
+//    against the canonical target (push_flow) either sign counts where the part can move both ways;
 //  * aggregation: voxel IoU per part label 1..6 present in the ground truth (argmax of the logits vs H_t^gt);
 //  * joint: over the moved part's voxels, the type from the mean type probability, the axis from the mean
 //    predicted unit axis (angle in degrees, min over ±), the pivot read back from the predicted distances
@@ -35,8 +36,11 @@ struct PushOutcome {
   double angle_deg = 90;
   bool on_moving_point = false;
 };
-// flow [n, 3] predicted / ground truth; a ground-truth flow below `still` counts as no motion.
-PushOutcome best_push(const float* flow, const float* flow_gt, int64_t n, double still);
+// flow [n, 3] predicted / ground truth; a ground-truth flow below `still` counts as no motion. Where
+// `reversible` [n] (optional) is non-zero at the chosen point, either sign of the ground truth is right: the
+// angle is min(a, 180 - a).
+PushOutcome best_push(const float* flow, const float* flow_gt, int64_t n, double still,
+                      const float* reversible = nullptr);
 
 // IoU per label 1..6 that the ground truth holds (absent labels are not in the map).
 std::map<int, double> part_ious(const int64_t* predicted, const int64_t* truth, int64_t voxels);

@@ -41,14 +41,18 @@ class ActionTask : public TrainTask {
   }
   std::vector<std::string> loss_names() const override { return {"loss", "hold_bce", "push_mse"}; }
   std::vector<std::string> metric_names() const override {
-    return {"hold_topk_precision", "push_angle_deg", "push_on_moving", "push_angle_all_deg", "push_on_undiscovered"};
+    return {"hold_topk_precision", "push_angle_deg",       "push_on_moving",      "push_angle_all_deg",
+            "push_on_undiscovered", "push_angle_canonical_deg", "push_on_movable"};
   }
   std::vector<Tensor> losses(const Batch& batch) override {
     const ActionBatch& b = as<ActionBatch>(batch, "action");
     last_hold_ = hold_->forward(b.hold_input);
     last_flow_ = push_->forward(b.push_input);
     const Tensor h = hold_loss(last_hold_, b.hold_target, config_.action.hold_pos_weight);
-    const Tensor p = push_loss(last_flow_, b.flow_target, b.moving_target, config_.action.push_moving_weight);
+    const Tensor target = config_.action.push_target == PushTarget::Canonical
+                              ? signed_push_target(last_flow_, b.flow_target, b.target_reversible)
+                              : b.flow_target;
+    const Tensor p = push_loss(last_flow_, target, b.moving_target, config_.action.push_moving_weight);
     return {h + p * config_.action.push_loss_weight, h, p};
   }
   void evaluate(const Batch& batch, MetricTable& table) override {
@@ -60,6 +64,8 @@ class ActionTask : public TrainTask {
     const float* labels = b.hold_target.data<float>();
     const float* gt = b.flow_move.data<float>();
     const float* gt_all = b.flow_all.data<float>();
+    const float* canonical = b.push_flow.data<float>();
+    const float* reversible = b.push_reversible.data<float>();
     int64_t begin = 0;
     for (int64_t end : b.hold_input.offsets) {
       const int64_t n = end - begin;
@@ -77,6 +83,11 @@ class ActionTask : public TrainTask {
       const PushOutcome a = best_push(flow + 3 * begin, gt_all + 3 * begin, n, b.hold_epsilon);
       table.add("push_angle_all_deg", a.angle_deg);
       table.add("push_on_undiscovered", a.on_moving_point ? 1.0 : 0.0);
+      // Against the canonical target: the push direction that moves an undiscovered part at its state (either
+      // sign where it can move both ways), whatever the recorded move did.
+      const PushOutcome c = best_push(flow + 3 * begin, canonical + 3 * begin, n, b.hold_epsilon, reversible + begin);
+      table.add("push_angle_canonical_deg", c.angle_deg);
+      table.add("push_on_movable", c.on_moving_point ? 1.0 : 0.0);
       begin = end;
     }
   }

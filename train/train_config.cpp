@@ -133,7 +133,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     o.get("push_target", target);
     if (target == "move") c.action.push_target = PushTarget::Move;
     else if (target == "flow_all") c.action.push_target = PushTarget::FlowAll;
-    else o.fail("push_target", "must be move or flow_all, got '" + target + "'");
+    else if (target == "canonical") c.action.push_target = PushTarget::Canonical;
+    else o.fail("push_target", "must be move, flow_all or canonical, got '" + target + "'");
     o.get("push_moving_weight", c.action.push_moving_weight);
     positive(o, "push_moving_weight", c.action.push_moving_weight);
     o.get("top_k", c.action.top_k);

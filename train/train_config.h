@@ -37,9 +37,11 @@ struct AugmentConfig {
   double color_jitter = 0.05; // per sample: rgb * (1 + u) + w, u, w ~ U(-c, c) per channel, clamped to [0, 1]
 };
 
-// Which flow the push net regresses (train/README.md "Supervision"): the move's flow (paper) or `flow_all`, every
-// undiscovered part's own flow (any of them is a good push, SPEC §6).
-enum class PushTarget { Move, FlowAll };
+// Which flow the push net regresses (train/README.md "Supervision"): the move's flow (paper), `flow_all` (every
+// undiscovered part's own flow under a drawn move: any of them is a good push, SPEC §6), or `canonical` (the
+// dataset's push_flow: every undiscovered part's motion under a fixed move towards its farther limit, either sign
+// accepted where the part can move both ways).
+enum class PushTarget { Move, FlowAll, Canonical };
 
 struct ActionLossConfig {
   double hold_pos_weight = 1.0;   // BCE pos_weight of the hold labels

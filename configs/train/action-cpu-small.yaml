@@ -23,6 +23,6 @@ augment:
 action:
   hold_pos_weight: 1.0            # BCE pos_weight of the no-flow (hold) labels
   push_loss_weight: 1.0           # loss = hold BCE + w * push MSE
-  push_target: flow_all           # move (paper: the move's flow) | flow_all (every undiscovered part's flow)
+  push_target: canonical          # move (paper: the move's flow) | flow_all | canonical (train/README.md)
   push_moving_weight: 4.0         # MSE weight of the target's moving points (1 = the paper's plain MSE)
   top_k: 100                      # hold metric: precision of the top-k scores

@@ -121,7 +121,13 @@ CheckReport check_dataset(const std::filesystem::path& path, double tol, size_t 
           break;
         }
       if (!s.has_move) continue;
-      if (!all_finite(s.flow) || !all_finite(s.flow_all)) problem(where, "flow holds a non-finite value");
+      if (!all_finite(s.flow) || !all_finite(s.flow_all) || !all_finite(s.push_flow))
+        problem(where, "flow holds a non-finite value");
+      for (uint8_t r : s.push_reversible)
+        if (r > 1) {
+          problem(where, "push_reversible holds " + std::to_string(r) + ", not 0 or 1");
+          break;
+        }
       const MoveRecord& m = s.move;
       if (m.joint < 0 || m.joint >= J || ep.joint_type[m.joint] == 2) {
         problem(where, "moved joint " + std::to_string(m.joint) + " is not a movable joint");

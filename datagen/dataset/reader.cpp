@@ -141,6 +141,8 @@ StepRecord DatasetReader::read_step(size_t e, int t) const {
   s.flow = core::h5::read_dataset<float>(g.id(), "flow", {n, 3}, where);
   s.hold = core::h5::read_dataset<uint8_t>(g.id(), "hold", {n}, where);
   s.flow_all = core::h5::read_dataset<float>(g.id(), "flow_all", {n, 3}, where);
+  s.push_flow = core::h5::read_dataset<float>(g.id(), "push_flow", {n, 3}, where);
+  s.push_reversible = core::h5::read_dataset<uint8_t>(g.id(), "push_reversible", {n}, where);
   MoveRecord& m = s.move;
   m.joint = static_cast<int>(core::h5::read_int_attr(g.id(), "move_joint", where));
   m.link = static_cast<int>(core::h5::read_int_attr(g.id(), "move_link", where));

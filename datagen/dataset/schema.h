@@ -9,8 +9,9 @@
 
 namespace sfa::datagen::dataset {
 
-// 2: metadata and data checksummed (HDF5 1.10 file format + Fletcher-32 chunks); version 1 files are refused.
-inline constexpr int kFormatVersion = 2;
+// 2: metadata and data checksummed (HDF5 1.10 file format + Fletcher-32 chunks).
+// 3: + push_flow / push_reversible (the push net's canonical target); older files are refused.
+inline constexpr int kFormatVersion = 3;
 inline constexpr int kPointChannels = 9;   // xyz, normal, rgb
 inline constexpr int kVoxelChannels = 7;   // occupancy, mean normal (3), mean rgb (3): V_t of SPEC §3
 inline constexpr int kNumLabels = 7;       // d of SPEC §2: 0 free, 1 base + undiscovered, 2..6 discovered
@@ -67,6 +68,8 @@ struct StepRecord {
   std::vector<float> flow;       // [n, 3] motion of each point under the move t -> t+1
   std::vector<uint8_t> hold;     // [n] 1 where |flow| < hold_epsilon
   std::vector<float> flow_all;   // [n, 3] flow under a move of the point's own undiscovered part (docs/dataset.md)
+  std::vector<float> push_flow;  // [n, 3] that part's motion under the canonical move (datagen/episodes/joint_motion.h)
+  std::vector<uint8_t> push_reversible;  // [n] 1 where that part has room to move both ways
 };
 
 struct EpisodeRecord {

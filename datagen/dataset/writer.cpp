@@ -55,6 +55,8 @@ void write_step(hid_t group, const StepRecord& s, const DatasetHeader& h, const 
   core::h5::write_dataset(group, "flow", s.flow, {n, 3}, where);
   core::h5::write_dataset(group, "hold", s.hold, {n}, where);
   core::h5::write_dataset(group, "flow_all", s.flow_all, {n, 3}, where);
+  core::h5::write_dataset(group, "push_flow", s.push_flow, {n, 3}, where);
+  core::h5::write_dataset(group, "push_reversible", s.push_reversible, {n}, where);
   const MoveRecord& m = s.move;
   core::h5::write_attr(group, "move_joint", static_cast<int64_t>(m.joint));
   core::h5::write_attr(group, "move_link", static_cast<int64_t>(m.link));
@@ -111,8 +113,9 @@ void validate_episode(const EpisodeRecord& e, const DatasetHeader& h, const std:
     check_volume(s.history, true, h, w + " history");
     if (s.has_move != (t + 1 < e.steps.size()))
       throw std::invalid_argument(w + ": every step but the last carries a move");
-    if (s.has_move && (s.flow.size() != n * 3 || s.hold.size() != n || s.flow_all.size() != n * 3))
-      throw std::invalid_argument(w + ": flow/hold/flow_all are not [n]");
+    if (s.has_move && (s.flow.size() != n * 3 || s.hold.size() != n || s.flow_all.size() != n * 3 ||
+                       s.push_flow.size() != n * 3 || s.push_reversible.size() != n))
+      throw std::invalid_argument(w + ": flow/hold/flow_all/push_flow/push_reversible are not [n]");
     if (s.has_move && (s.move.joint < 0 || s.move.joint >= J))
       throw std::invalid_argument(w + ": moved joint " + std::to_string(s.move.joint) + " not in the joint table");
   }

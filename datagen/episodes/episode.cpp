@@ -162,7 +162,17 @@ dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const Epis
                                 : draw_joint_target(q[j], joint.lower, joint.upper, min_move(joint, config.episode), u);
         hypothetical[j] = link_poses(obj, qh);
       }
+      // push_flow: the same owner's motion under the canonical move of push_flow_move (datagen/episodes/
+      // joint_motion.h) — a fixed amount towards the farther limit, so the push net's target is a function of
+      // the state it sees, not of the drawn amount and side; push_reversible where both sides have room.
+      std::vector<PushMove> canonical(J);
+      for (int j : movable)
+        if (candidate[j])
+          canonical[j] = push_flow_move(obj.joints[j], joint_axis_world(obj, poses, j), q[j],
+                                        min_move(obj.joints[j], config.episode));
       step.flow_all.assign(static_cast<size_t>(n) * 3, 0.0f);
+      step.push_flow.assign(static_cast<size_t>(n) * 3, 0.0f);
+      step.push_reversible.assign(static_cast<size_t>(n), 0);
       for (int i = 0; i < n; ++i) {
         int owner = -1;
         for (int j : ancestors[step.link[i]])
@@ -175,6 +185,9 @@ dataset::EpisodeRecord simulate_episode(const ArticulatedObject& obj, const Epis
         const Eigen::Vector3d p(step.points[i * 9], step.points[i * 9 + 1], step.points[i * 9 + 2]);
         const Eigen::Vector3d f = hypothetical[owner][l] * (poses[l].inverse() * p) - p;
         for (int a = 0; a < 3; ++a) step.flow_all[3 * i + a] = static_cast<float>(f[a]);
+        const Eigen::Vector3d g = canonical[owner].flow_at(p);
+        for (int a = 0; a < 3; ++a) step.push_flow[3 * i + a] = static_cast<float>(g[a]);
+        step.push_reversible[i] = canonical[owner].reversible ? 1 : 0;
       }
 
       dataset::MoveRecord& m = step.move;

@@ -38,4 +38,15 @@ double draw_joint_target(double q, double lower, double upper, double min_move, 
   return x < below ? lower + x : q + min_move + (x - below);
 }
 
+PushMove push_flow_move(const Joint& joint, const WorldAxis& axis, double q, double min_move) {
+  PushMove m;
+  m.revolute = joint.type == JointType::Revolute;
+  const double sign = (joint.upper - q) >= (q - joint.lower) ? 1.0 : -1.0;
+  m.axis = sign * axis.axis;
+  m.pivot = axis.pivot;
+  m.amount = m.revolute ? kPushFlowRevolute : kPushFlowPrismatic;
+  m.reversible = (q - joint.lower) >= min_move && (joint.upper - q) >= min_move;
+  return m;
+}
+
 }  // namespace sfa::datagen

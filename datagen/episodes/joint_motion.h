@@ -24,4 +24,23 @@ WorldAxis joint_axis_world(const ArticulatedObject& obj, const std::vector<Eigen
 // [lower, q - min] U [q + min, upper]; when that set is empty, the farther limit. `u` is uniform in [0, 1).
 double draw_joint_target(double q, double lower, double upper, double min_move, double u);
 
+// The push net's target motion of one part (dataset field push_flow, docs/dataset.md): the instantaneous motion
+// of a move by a fixed amount — kPushFlowRevolute radians about the axis, kPushFlowPrismatic along it — towards
+// the farther limit (the side GT-Act pushes to). Fixed, so a point's target magnitude is its lever arm, not a
+// drawn amount; `reversible` when both sides have at least min_move of room (either sign is then a good push).
+inline constexpr double kPushFlowRevolute = 0.5;   // radians
+inline constexpr double kPushFlowPrismatic = 0.3;  // normalised units (the object spans 2)
+struct PushMove {
+  bool revolute = true;
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  // signed: includes the direction towards the farther limit
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();
+  double amount = 0.0;
+  bool reversible = false;
+  // The motion of world point p: amount * (axis x (p - pivot)) for a revolute joint, amount * axis for a prismatic.
+  Eigen::Vector3d flow_at(const Eigen::Vector3d& p) const {
+    return amount * (revolute ? Eigen::Vector3d(axis.cross(p - pivot)) : axis);
+  }
+};
+PushMove push_flow_move(const Joint& joint, const WorldAxis& axis, double q, double min_move);
+
 }  // namespace sfa::datagen

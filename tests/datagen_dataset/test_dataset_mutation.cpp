@@ -58,6 +58,8 @@ std::string dump_everything(const fs::path& file) {
       put(o, "flow", s.flow);
       put(o, "hold", s.hold);
       put(o, "flow_all", s.flow_all);
+      put(o, "push_flow", s.push_flow);
+      put(o, "push_reversible", s.push_reversible);
       const MoveRecord& m = s.move;
       o << "move " << s.has_move << " " << m.joint << " " << m.link << " " << m.label << " " << m.joint_type << " "
         << m.first_move << " " << m.axis[0] << " " << m.axis[1] << " " << m.axis[2] << " " << m.pivot[0] << " "

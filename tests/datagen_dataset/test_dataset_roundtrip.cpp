@@ -73,6 +73,8 @@ TEST(DatasetRoundTrip, EveryFieldComesBackUnchanged) {
       EXPECT_EQ(b.flow, a.flow);
       EXPECT_EQ(b.hold, a.hold);
       EXPECT_EQ(b.flow_all, a.flow_all);
+      EXPECT_EQ(b.push_flow, a.push_flow);
+      EXPECT_EQ(b.push_reversible, a.push_reversible);
     }
     const MoveRecord& m = out.steps[0].move;
     EXPECT_EQ(m.joint, 0);
@@ -111,7 +113,7 @@ TEST(DatasetErrors, WrongVersionTruncatedAndMissingFilesAreClearErrors) {
   }
   e = error_of([&] { DatasetReader r(p); });
   EXPECT_NE(e.find(p.string() + ": dataset format version 1 (written by an older sfa, without checksums), this sfa "
-                                "reads version 2 (regenerate it with this sfa datagen)"),
+                                "reads version 3 (regenerate it with this sfa datagen)"),
             std::string::npos)
       << e;
 

@@ -109,6 +109,43 @@ TEST(EpisodeFlow, FlowAllMovesEveryUndiscoveredPartAndMatchesTheRealMoveOnTheCho
   }
 }
 
+TEST(EpisodeFlow, PushFlowIsTheCanonicalMoveTowardsTheFartherLimit) {
+  const ArticulatedObject obj = three_part_cabinet();
+  const DatagenConfig config = tiny_config(2);
+  // Drawer half open at 0.5 of [0, 0.8] (room both ways, farther limit below), door closed at 0 of [0, 1.6].
+  EpisodePlan plan{{0.5, 0.0}, {{1, 0.9}, {0, 0.1}}};
+  const dataset::EpisodeRecord ep = simulate_episode(obj, plan, config, 5);
+  const dataset::StepRecord& s0 = ep.steps[0];
+  const Eigen::Vector3d pivot(0.6, -0.78, 0.0), axis(0, 0, -1);
+  int door = 0, drawer = 0;
+  for (int i = 0; i < config.observation.num_points; ++i) {
+    const Eigen::Vector3d g = flow(s0.push_flow, i);
+    if (s0.link[i] == 0) {
+      EXPECT_EQ(g, Eigen::Vector3d::Zero()) << i;
+      EXPECT_EQ(s0.push_reversible[i], 0) << i;
+    } else if (s0.link[i] == 1) {  // 0.3 along -X: 0.5 - 0 > 0.8 - 0.5
+      ++drawer;
+      EXPECT_NEAR((g - Eigen::Vector3d(-0.3, 0, 0)).norm(), 0.0, 1e-6) << i;
+      EXPECT_EQ(s0.push_reversible[i], 1) << i;
+    } else {  // 0.5 rad about the hinge towards the upper limit, at the closed limit: one way only
+      ++door;
+      const Eigen::Vector3d expected = 0.5 * axis.cross(point(s0, i) - pivot);
+      EXPECT_NEAR((g - expected).norm(), 0.0, 1e-5) << i;
+      EXPECT_EQ(s0.push_reversible[i], 0) << i;
+      // The tangent of the real opening move at the start: the flow of a small move points the same way.
+      EXPECT_GT(g.normalized().dot(flow(s0.flow, i).normalized()), 0.85) << i;
+    }
+  }
+  EXPECT_GT(door, 10);
+  EXPECT_GT(drawer, 10);
+  // Step 1: the door is discovered; only the drawer has a push target.
+  const dataset::StepRecord& s1 = ep.steps[1];
+  for (int i = 0; i < config.observation.num_points; ++i)
+    if (s1.link[i] != 1) {
+      EXPECT_EQ(flow(s1.push_flow, i), Eigen::Vector3d::Zero()) << i;
+    }
+}
+
 TEST(JointTarget, DrawsFromTheAllowedSetOrTheFartherLimit) {
   // q = 0.5 in [0, 1], min 0.1: allowed [0, 0.4] U [0.6, 1], total length 0.8.
   EXPECT_DOUBLE_EQ(draw_joint_target(0.5, 0.0, 1.0, 0.1, 0.0), 0.0);

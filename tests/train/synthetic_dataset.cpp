@@ -144,6 +144,8 @@ void write_synthetic_dataset(const std::string& path, const SyntheticSpec& spec)
           for (int a = 0; a < 3; ++a) f[a] = next[a] - now[i].p[a];
           s.flow.insert(s.flow.end(), f, f + 3);
           s.flow_all.insert(s.flow_all.end(), f, f + 3);
+          s.push_flow.insert(s.push_flow.end(), f, f + 3);
+          s.push_reversible.push_back(0);
           s.hold.push_back(std::sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) < h.hold_epsilon ? 1 : 0);
         }
         ds::MoveRecord& m = s.move;

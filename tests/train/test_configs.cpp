@@ -79,7 +79,7 @@ TEST(Configs, EveryTrainConfigLoadsWithItsModelPreset) {
     ASSERT_TRUE(by_name.count(net + "-default")) << net;
     EXPECT_EQ(fs::path(by_name[net + "-default"].model_preset).filename(), "cpu-small.yaml") << net;
   }
-  EXPECT_EQ(by_name["action-default"].action.push_target, train::PushTarget::FlowAll);
+  EXPECT_EQ(by_name["action-default"].action.push_target, train::PushTarget::Canonical);
   EXPECT_EQ(by_name["action-paper"].action.push_target, train::PushTarget::Move);
   EXPECT_EQ(by_name["action-paper"].action.push_moving_weight, 1.0);
   EXPECT_EQ(by_name["joint-paper"].joint.type_pos_weight, 1.0);

@@ -45,6 +45,21 @@ TEST(TrainLosses, PushMseWeightsMovingPoints) {
   EXPECT_NEAR(f.grad().data<float>()[0], 2.0 / 15.0, 1e-6);
 }
 
+TEST(TrainLosses, SignedPushTargetTakesTheNearerSignOnlyWhereReversible) {
+  // Rows: reversible and pointing away (turned), reversible and along (kept), one-way and pointing away (kept).
+  const Tensor flow = Tensor::from_vector<float>({-1, 0, 0, 1, 0, 0, -1, 0, 0}, {3, 3});
+  const Tensor gt = Tensor::from_vector<float>({0.5f, 0.5f, 0, 0.5f, 0, 0, 0.5f, 0, 0}, {3, 3});
+  const Tensor reversible = Tensor::from_vector<float>({1, 1, 0}, {3});
+  const Tensor t = signed_push_target(flow, gt, reversible);
+  const std::vector<float> expected{-0.5f, -0.5f, 0, 0.5f, 0, 0, 0.5f, 0, 0};
+  ASSERT_EQ(t.numel(), 9);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(t.data<float>()[i], expected[i]) << i;
+  // The MSE against it is the min over ±g on the reversible rows: (0.25 + 0.25 + 0.25 + 0 + 2.25) / 9.
+  const Tensor moving = Tensor::from_vector<float>({1, 1, 1}, {3, 1});
+  EXPECT_NEAR(push_loss(flow, t, moving, 1.0).item(), 3.0 / 9.0, 1e-7);
+  EXPECT_THROW(signed_push_target(flow, gt, Tensor::from_vector<float>({1, 1}, {2})), std::invalid_argument);
+}
+
 TEST(TrainLosses, AggregationClassWeights) {
   // Voxel 0: uniform logits, target 0 (weight 0.5): ln 7. Voxel 1: logit ln 6 on class 2, target 2: ln 2.
   std::vector<float> l(7 * 2, 0.0f);

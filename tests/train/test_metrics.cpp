@@ -30,6 +30,16 @@ TEST(TrainMetrics, BestPushAngle) {
   EXPECT_EQ(s.angle_deg, 90.0);
 }
 
+TEST(TrainMetrics, BestPushAcceptsEitherSignWhereThePartMovesBothWays) {
+  // Best push = point 1, predicted (-2, 0, 0) against a target (1, 1, 0): 135 degrees signed, 45 either sign.
+  const float flow[] = {0, 0, 0.1f, -2, 0, 0};
+  const float gt[] = {0, 0, 0, 1, 1, 0};
+  const float one_way[] = {0, 0}, both_ways[] = {0, 1};
+  EXPECT_NEAR(best_push(flow, gt, 2, 1e-4, one_way).angle_deg, 135.0, 1e-5);
+  EXPECT_NEAR(best_push(flow, gt, 2, 1e-4, both_ways).angle_deg, 45.0, 1e-5);
+  EXPECT_NEAR(best_push(flow, gt, 2, 1e-4).angle_deg, 135.0, 1e-5);
+}
+
 TEST(TrainMetrics, PartIoU) {
   const int64_t pred[] = {0, 1, 1, 2, 2, 2};
   const int64_t gt[] = {0, 1, 2, 2, 2, 1};

@@ -29,27 +29,30 @@ endif()
 option(SFA_BUILD_BENCH "Build the benchmarks (need OpenBLAS)" ON)
 
 # Every dependency of SPEC §1 is required at configure time, so a missing one fails here with its name.
-# scripts/setup.sh installs all of them from Debian's packages.
+# scripts/setup.sh installs all of them from Debian's packages. Why each is here, and who links it:
 macro(sfa_require pkg)
   find_package(${pkg} ${ARGN})
   if(NOT ${pkg}_FOUND)
     message(FATAL_ERROR "sfa: dependency '${pkg}' not found — run scripts/setup.sh (installs Debian packages)")
   endif()
 endmacro()
-sfa_require(Eigen3 3.3 NO_MODULE)
-sfa_require(OpenMP COMPONENTS CXX)
-sfa_require(HDF5 COMPONENTS C CXX)
-sfa_require(Bullet)
-sfa_require(urdfdom)
-sfa_require(PCL 1.12 COMPONENTS common kdtree features filters registration io sample_consensus)
-sfa_require(VTK COMPONENTS FiltersCore)
-sfa_require(yaml-cpp)
-sfa_require(CLI11 CONFIG)
-sfa_require(tinyobjloader)
-# jsoncpp (the result files of `sfa eval`): VTK's find module may already have made JsonCpp::JsonCpp.
+sfa_require(Eigen3 3.3 NO_MODULE)        # dense math everywhere: tensor's GEMM fallback, poses, grids
+sfa_require(OpenMP COMPONENTS CXX)       # threads in tensor/nn kernels, the rasteriser, normals, datagen/eval jobs
+sfa_require(HDF5 COMPONENTS C CXX)       # core/h5_file: datasets (datagen/dataset) and checkpoints (nn/checkpoint)
+sfa_require(Bullet)                      # datagen/sim only: the multibody simulation (Dynamics, Collision, LinearMath)
+sfa_require(urdfdom)                     # datagen/objects only: parsing mobility.urdf (urdfdom_model)
+# PCL, by component: normals (features, search, kdtree) and FPS (filters) in datagen/observe; kd-tree, ICP
+# (registration) and PLY/PCD clouds (io) in infer/; common is the point types. sfa_link_pcl links them.
+sfa_require(PCL 1.12 COMPONENTS common kdtree search features filters registration io)
+sfa_require(VTK COMPONENTS FiltersCore)  # infer/part_mesh only: marching cubes (vtkFlyingEdges3D, vtkCleanPolyData)
+sfa_require(yaml-cpp)                    # core/yaml_section: every config file (datagen, models, train)
+sfa_require(CLI11 CONFIG)                # the `sfa` subcommands each module registers (*_cli.cpp)
+sfa_require(tinyobjloader)               # datagen/objects only: the OBJ meshes of an object folder
+# jsoncpp (the result files of `sfa eval`, infer/ only): VTK's find module may already have made JsonCpp::JsonCpp.
 if(NOT TARGET JsonCpp::JsonCpp)
   sfa_require(jsoncpp CONFIG)
 endif()
+# stb (header-only, private): PNG in core/image, texture means in datagen/objects, label text in infer/result_image.
 find_path(STB_INCLUDE_DIR stb_image.h PATHS /usr/include/stb)
 if(NOT STB_INCLUDE_DIR)
   message(FATAL_ERROR "sfa: stb_image.h not found — run scripts/setup.sh (libstb-dev)")
@@ -67,6 +70,20 @@ include_directories(${CMAKE_SOURCE_DIR})
 # The layering of SPEC §1 (which folder may include which), checked on every build: sfa_core depends on it.
 add_custom_target(check_layering COMMAND ${CMAKE_COMMAND} -DSFA_SOURCE_DIR=${CMAKE_SOURCE_DIR}
                   -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake VERBATIM)
+
+# sfa_link_pcl(TARGET component...): PCL's component libraries, private to TARGET (their headers compile slowly).
+# Not PCL's CMake targets: pcl_features and pcl_filters there also link the 35 VTK modules PCL was configured
+# with, which their .so files do not need (readelf -d); only pcl_io does, and it brings them itself.
+function(sfa_link_pcl target)
+  foreach(component ${ARGN})
+    string(TOUPPER ${component} COMPONENT)
+    target_link_libraries(${target} PRIVATE ${PCL_${COMPONENT}_LIBRARY})
+    list(APPEND include_dirs ${PCL_${COMPONENT}_INCLUDE_DIRS})
+  endforeach()
+  list(REMOVE_DUPLICATES include_dirs)
+  target_include_directories(${target} SYSTEM PRIVATE ${include_dirs})
+  target_compile_definitions(${target} PRIVATE ${PCL_DEFINITIONS})
+endfunction()
 
 # sfa_library(NAME DIR [DEPS ...]): every .cpp under DIR (but not tests) becomes library NAME.
 function(sfa_library name dir)

@@ -10,6 +10,8 @@
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 
+#include <Eigen/Geometry>  // cross()
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -1,5 +1,6 @@
 # One GoogleTest executable per tests/<folder>/ (test_tensor, test_nn, test_datagen_sim, ...); every TEST is a
-# ctest entry. Shared helpers (fixture reader, the op-checking harness) live in tests/common/.
+# ctest entry. Shared helpers (fixture reader, the op-checking harness, error_of and fresh_temp_dir in helpers.h)
+# live in tests/common/.
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
@@ -25,7 +26,7 @@ foreach(dir ${suite_dirs})
     continue()
   endif()
   # A suite links only the library its name starts with, so one folder's half-done code never blocks
-  # another's tests; cli/ and the higher-level suites link everything and need the built `sfa` binary.
+  # another's tests; cli/ only runs the built `sfa` binary.
   if(folder STREQUAL "core")
     set(libs sfa_core)
   elseif(folder MATCHES "^tensor")
@@ -43,12 +44,24 @@ foreach(dir ${suite_dirs})
       list(APPEND libs sfa_datagen_sim)
     endif()
     list(APPEND libs sfa_datagen_objects)
-  else()
-    set(libs sfa_infer sfa_train sfa_models sfa_datagen sfa_nn sfa_tensor)
+  elseif(folder STREQUAL "models")
+    set(libs sfa_models)
+  elseif(folder STREQUAL "train")  # test_configs also loads every datagen config (datagen/episodes)
+    set(libs sfa_train sfa_datagen_episodes)
+  elseif(folder STREQUAL "infer")
+    set(libs sfa_infer)
+  elseif(folder STREQUAL "cli")
+    set(libs "")
+  else()  # a new suite links the top-level libraries until a line above says which one it tests
+    set(libs sfa_infer sfa_train sfa_datagen_cli)
   endif()
   add_executable(test_${folder} ${srcs})
   target_link_libraries(test_${folder} PRIVATE sfa_testing GTest::gtest_main ${libs})
-  target_include_directories(test_${folder} SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS} ${STB_INCLUDE_DIR})
+  if(folder STREQUAL "datagen_procedural")  # Bullet's GJK as an independent interpenetration check
+    target_include_directories(test_${folder} SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
+  elseif(folder STREQUAL "core")  # stb_image reads back the PNGs core/image writes
+    target_include_directories(test_${folder} SYSTEM PRIVATE ${STB_INCLUDE_DIR})
+  endif()
   if(NOT folder MATCHES "^(core|tensor|nn|datagen_)")
     add_dependencies(test_${folder} sfa)
   endif()

@@ -26,67 +26,14 @@
 #include "datagen/render/camera_rig.h"
 #include "datagen/render/rasterizer.h"
 #include "datagen/render/triangle_soup.h"
+#include "tests/datagen_episodes/test_objects.h"
 
 using namespace sfa::datagen;
 
 namespace {
 
-void add_box(Mesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& colour) {
-  const int base = static_cast<int>(m.vertices.size());
-  for (int c = 0; c < 8; ++c)
-    m.vertices.emplace_back(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
-  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.faces.emplace_back(base + q[0], base + q[1], base + q[2]);
-    m.faces.emplace_back(base + q[0], base + q[2], base + q[3]);
-    m.face_colors.push_back(colour);
-    m.face_colors.push_back(colour);
-  }
-}
-
-// Cabinet open at +X: upper bay holds a drawer (slides along +X), lower bay a door hinged at its -Y edge.
-ArticulatedObject three_part_cabinet() {
-  ArticulatedObject obj;
-  obj.id = "bench_cabinet";
-  obj.links.resize(3);
-  const float t = 0.04f;
-  const Eigen::Vector3f wood(0.55f, 0.4f, 0.3f), front(0.8f, 0.75f, 0.6f), handle(0.2f, 0.2f, 0.2f);
-  Mesh& carcass = obj.links[0].visual;
-  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {0.6f, 0.8f, -1.0f + t}, wood);  // bottom
-  add_box(carcass, {-0.6f, -0.8f, 1.0f - t}, {0.6f, 0.8f, 1.0f}, wood);    // top
-  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {0.6f, -0.8f + t, 1.0f}, wood);  // sides
-  add_box(carcass, {-0.6f, 0.8f - t, -1.0f}, {0.6f, 0.8f, 1.0f}, wood);
-  add_box(carcass, {-0.6f, -0.8f, -1.0f}, {-0.6f + t, 0.8f, 1.0f}, wood);  // back
-  add_box(carcass, {-0.6f, -0.8f, 0.0f}, {0.6f, 0.8f, t}, wood);           // shelf between the bays
-  Mesh& drawer = obj.links[1].visual;  // open box, front face at x = 0.6 when closed
-  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {0.6f, 0.74f, 0.08f + t}, front);
-  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {0.6f, -0.74f + t, 0.9f}, front);
-  add_box(drawer, {-0.5f, 0.74f - t, 0.08f}, {0.6f, 0.74f, 0.9f}, front);
-  add_box(drawer, {-0.5f, -0.74f, 0.08f}, {-0.5f + t, 0.74f, 0.9f}, front);
-  add_box(drawer, {0.6f - t, -0.76f, 0.06f}, {0.6f, 0.76f, 0.94f}, front);
-  add_box(drawer, {0.6f, -0.2f, 0.45f}, {0.66f, 0.2f, 0.53f}, handle);
-  Mesh& door = obj.links[2].visual;  // in the hinge frame: hinge line at the door's -Y edge
-  add_box(door, {0.0f, 0.0f, -0.96f}, {t, 1.56f, -0.04f}, front);
-  add_box(door, {t, 1.3f, -0.6f}, {t + 0.06f, 1.38f, -0.4f}, handle);
-  for (auto& l : obj.links) l.name = "link";
-  Joint slide;
-  slide.type = JointType::Prismatic;
-  slide.parent_link = 0;
-  slide.child_link = 1;
-  slide.axis = Eigen::Vector3d::UnitX();
-  slide.upper = 0.8;
-  Joint hinge;
-  hinge.type = JointType::Revolute;
-  hinge.parent_link = 0;
-  hinge.child_link = 2;
-  hinge.origin.translation() = Eigen::Vector3d(0.6, -0.78, 0.0);
-  hinge.axis = -Eigen::Vector3d::UnitZ();
-  hinge.upper = 1.6;
-  obj.joints = {slide, hinge};
-  obj.links[1].parent_joint = 0;
-  obj.links[2].parent_joint = 1;
-  return obj;
-}
+// The 3-part cabinet of the episode tests (open at +X: a drawer in the upper bay, a door in the lower).
+using sfa::datagen::testing::three_part_cabinet;
 
 using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }

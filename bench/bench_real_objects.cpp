@@ -17,6 +17,7 @@
 #include "datagen/objects/load_object.h"
 #include "datagen/procedural/categories.h"
 #include "datagen/sim/simulation.h"
+#include "tests/datagen_sim/joint_push.h"  // the push the physics test checks
 
 namespace fs = std::filesystem;
 using namespace sfa::datagen;
@@ -25,16 +26,6 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
-
-int geometry_link_below(const ArticulatedObject& obj, int link) {
-  if (!obj.links[link].visual.faces.empty()) return link;
-  for (const auto& j : obj.joints)
-    if (j.parent_link == link) {
-      const int found = geometry_link_below(obj, j.child_link);
-      if (found >= 0) return found;
-    }
-  return -1;
-}
 
 double best_load_ms(const fs::path& dir) {
   double best = 1e30;
@@ -53,26 +44,13 @@ double mean_push_ms(const ArticulatedObject& obj) {
   double total = 0;
   int n = 0;
   for (int j : obj.movable_joints()) {
-    const Joint& joint = obj.joints[j];
-    const int link = geometry_link_below(obj, joint.child_link);
-    if (link < 0) continue;
-    const Eigen::Isometry3d frame = poses[joint.parent_link] * joint.origin;
-    const Eigen::Vector3d axis = frame.linear() * joint.axis, pivot = frame.translation();
-    const double sign = (joint.upper - rest[j] >= rest[j] - joint.lower) ? 1.0 : -1.0;
-    Eigen::Vector3d point = Eigen::Vector3d::Zero(), dir = Eigen::Vector3d::Zero();
-    double best = -1;
-    for (const auto& v : obj.links[link].visual.vertices) {
-      const Eigen::Vector3d p = poses[link] * v.cast<double>();
-      const Eigen::Vector3d motion =
-          joint.type == JointType::Revolute ? Eigen::Vector3d(axis.cross(p - pivot)) : Eigen::Vector3d(axis);
-      const double score = joint.type == JointType::Revolute ? motion.norm() : axis.dot(p) * sign;
-      if (score > best) best = score, point = p, dir = sign * motion.normalized();
-    }
+    const sfa::datagen::testing::JointPush push = sfa::datagen::testing::strongest_push(obj, rest, poses, j);
+    if (push.link < 0) continue;
     SimConfig config;
-    config.push_force = joint.type == JointType::Revolute ? 1.0 / best : 1.0;
+    config.push_force = push.force;
     Simulation sim(obj, config);
     const auto t0 = Clock::now();
-    sim.push(link, point, dir);
+    sim.push(push.link, push.point, push.dir);
     total += ms_since(t0);
     ++n;
   }

@@ -200,6 +200,21 @@ std::vector<RigidMotion> coarse_starts(const std::vector<OrientedPoint>& source,
   return starts;
 }
 
+// One PCL ICP run from `guess`: point-to-point (IterativeClosestPoint) or point-to-plane (...WithNormals).
+template <class Icp, class CloudPtr>
+Eigen::Matrix4d align_icp(const CloudPtr& source, const CloudPtr& target, const Eigen::Matrix4f& guess,
+                          double max_distance, int iterations) {
+  Icp icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setMaxCorrespondenceDistance(max_distance);
+  icp.setMaximumIterations(iterations);
+  icp.setTransformationEpsilon(1e-10);
+  typename Icp::PointCloudSource aligned;
+  icp.align(aligned, guess);
+  return icp.getFinalTransformation().template cast<double>();
+}
+
 }  // namespace
 
 RigidMotion icp_rigid_motion(const std::vector<OrientedPoint>& source, const std::vector<OrientedPoint>& target,
@@ -208,28 +223,11 @@ RigidMotion icp_rigid_motion(const std::vector<OrientedPoint>& source, const std
   Eigen::Matrix4f g = Eigen::Matrix4f::Identity();
   g.block<3, 3>(0, 0) = guess.rotation.cast<float>();
   g.block<3, 1>(0, 3) = guess.translation.cast<float>();
-  Eigen::Matrix4d m;
-  if (use_normals) {
-    pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal> icp;
-    icp.setInputSource(normal_cloud(source));
-    icp.setInputTarget(normal_cloud(target));
-    icp.setMaxCorrespondenceDistance(max_distance);
-    icp.setMaximumIterations(iterations);
-    icp.setTransformationEpsilon(1e-10);
-    NormalCloud aligned;
-    icp.align(aligned, g);
-    m = icp.getFinalTransformation().cast<double>();
-  } else {
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    icp.setInputSource(xyz_cloud(source));
-    icp.setInputTarget(xyz_cloud(target));
-    icp.setMaxCorrespondenceDistance(max_distance);
-    icp.setMaximumIterations(iterations);
-    icp.setTransformationEpsilon(1e-10);
-    XyzCloud aligned;
-    icp.align(aligned, g);
-    m = icp.getFinalTransformation().cast<double>();
-  }
+  const Eigen::Matrix4d m =
+      use_normals ? align_icp<pcl::IterativeClosestPointWithNormals<pcl::PointNormal, pcl::PointNormal>>(
+                        normal_cloud(source), normal_cloud(target), g, max_distance, iterations)
+                  : align_icp<pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ>>(
+                        xyz_cloud(source), xyz_cloud(target), g, max_distance, iterations);
   RigidMotion out;
   // Re-orthonormalise the float rotation so the screw decomposition sees a proper rotation.
   out.rotation = Eigen::Quaterniond(Eigen::Matrix3d(m.block<3, 3>(0, 0))).normalized().toRotationMatrix();

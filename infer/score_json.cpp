@@ -3,10 +3,11 @@
 #include <json/json.h>
 
 #include <cmath>
-#include <fstream>
+#include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "core/text_file.h"
 
@@ -17,32 +18,98 @@ namespace {
 // JSON has no NaN: a metric that does not apply is null.
 Json::Value number(double x) { return std::isfinite(x) ? Json::Value(x) : Json::Value(Json::nullValue); }
 
+// The one list of an episode's fields and of a part's: Writer and Reader below both walk it, so a field added here
+// is written and read back. (`Score`/`Part` are const for the Writer.)
+template <class Score, class Fields>
+void episode_fields(Score& s, Fields& f) {
+  f.field("object_id", s.object_id);
+  f.field("category", s.category);
+  f.field("method", s.method);
+  f.field("seed", s.seed);
+  f.field("steps", s.steps);
+  f.field("optimal_steps", s.optimal_steps);
+  f.field("movable_joints", s.movable_joints);
+  f.field("optimal_action_ratio", s.optimal_action_ratio);
+  f.field("mean_part_iou", s.mean_part_iou);
+  f.field("seconds_total", s.seconds_total);
+  f.field("iou_after_step", s.iou_after_step);
+}
+
+template <class Part, class Fields>
+void part_fields(Part& p, Fields& f) {
+  f.field("truth_id", p.truth_id);
+  f.field("predicted_label", p.predicted_label);
+  f.field("iou", p.iou);
+  f.field("chamfer", p.chamfer);
+  f.field("truth_type", p.truth_type);
+  f.field("predicted_type", p.predicted_type);
+  f.field("joint_found", p.joint_found);
+  f.field("type_correct", p.type_correct);
+  f.field("axis_angle_deg", p.axis_angle_deg);
+  f.field("axis_position_error", p.axis_position_error);
+  f.field("state_error", p.state_error);
+}
+
+struct Writer {
+  Json::Value& obj;
+  void field(const char* key, const std::string& x) { obj[key] = x; }
+  void field(const char* key, uint64_t x) { obj[key] = Json::UInt64(x); }
+  void field(const char* key, int x) { obj[key] = x; }
+  void field(const char* key, bool x) { obj[key] = x; }
+  void field(const char* key, double x) { obj[key] = number(x); }
+  void field(const char* key, const std::vector<double>& xs) {
+    Json::Value array(Json::arrayValue);
+    for (double x : xs) array.append(number(x));
+    obj[key] = array;
+  }
+};
+
+// Reads the fields of one JSON object; every error names the file and the field.
 struct Reader {
   const std::string& file;
-  const Json::Value& get(const Json::Value& obj, const char* key) const {
+  const Json::Value& obj;
+  const Json::Value& get(const char* key) const {
     if (!obj.isObject() || !obj.isMember(key)) throw std::runtime_error(file + ": missing field '" + key + "'");
     return obj[key];
   }
-  double real(const Json::Value& obj, const char* key) const {
-    const Json::Value& v = get(obj, key);
-    if (v.isNull()) return std::numeric_limits<double>::quiet_NaN();
-    if (!v.isNumeric()) throw std::runtime_error(file + ": field '" + key + "' is not a number");
-    return v.asDouble();
+  [[noreturn]] void wrong(const char* key, const char* what) const {
+    throw std::runtime_error(file + ": field '" + key + "' is not " + what);
   }
-  int integer(const Json::Value& obj, const char* key) const {
-    const Json::Value& v = get(obj, key);
-    if (!v.isInt()) throw std::runtime_error(file + ": field '" + key + "' is not an integer");
-    return v.asInt();
+  // x = v.as(), after v.is() said the value has that type.
+  template <class T, class U>
+  void typed(const char* key, T& x, bool (Json::Value::*is)() const, U (Json::Value::*as)() const,
+             const char* what) const {
+    const Json::Value& v = get(key);
+    if (!(v.*is)()) wrong(key, what);
+    x = static_cast<T>((v.*as)());
   }
-  bool boolean(const Json::Value& obj, const char* key) const {
-    const Json::Value& v = get(obj, key);
-    if (!v.isBool()) throw std::runtime_error(file + ": field '" + key + "' is not true/false");
-    return v.asBool();
+  void field(const char* key, std::string& x) const {
+    typed(key, x, &Json::Value::isString, &Json::Value::asString, "a string");
   }
-  std::string text(const Json::Value& obj, const char* key) const {
-    const Json::Value& v = get(obj, key);
-    if (!v.isString()) throw std::runtime_error(file + ": field '" + key + "' is not a string");
-    return v.asString();
+  void field(const char* key, uint64_t& x) const {
+    typed(key, x, &Json::Value::isUInt64, &Json::Value::asUInt64, "an unsigned integer");
+  }
+  void field(const char* key, int& x) const { typed(key, x, &Json::Value::isInt, &Json::Value::asInt, "an integer"); }
+  void field(const char* key, bool& x) const {
+    typed(key, x, &Json::Value::isBool, &Json::Value::asBool, "true/false");
+  }
+  void field(const char* key, double& x) const {
+    const Json::Value& v = get(key);
+    if (v.isNull()) {
+      x = std::numeric_limits<double>::quiet_NaN();
+      return;
+    }
+    if (!v.isNumeric()) wrong(key, "a number");
+    x = v.asDouble();
+  }
+  void field(const char* key, std::vector<double>& xs) const {
+    const Json::Value& v = get(key);
+    if (!v.isArray()) wrong(key, "an array");
+    for (const Json::Value& x : v) {
+      if (!x.isNumeric() && !x.isNull())
+        throw std::runtime_error(file + ": '" + key + "' holds a non-number");
+      xs.push_back(x.isNull() ? std::numeric_limits<double>::quiet_NaN() : x.asDouble());
+    }
   }
 };
 
@@ -51,33 +118,13 @@ struct Reader {
 std::string score_to_json(const EpisodeScore& s) {
   Json::Value root(Json::objectValue);
   root["version"] = kScoreJsonVersion;
-  root["object_id"] = s.object_id;
-  root["category"] = s.category;
-  root["method"] = s.method;
-  root["seed"] = Json::UInt64(s.seed);
-  root["steps"] = s.steps;
-  root["optimal_steps"] = s.optimal_steps;
-  root["movable_joints"] = s.movable_joints;
-  root["optimal_action_ratio"] = number(s.optimal_action_ratio);
-  root["mean_part_iou"] = number(s.mean_part_iou);
-  root["seconds_total"] = number(s.seconds_total);
-  Json::Value curve(Json::arrayValue);
-  for (double x : s.iou_after_step) curve.append(number(x));
-  root["iou_after_step"] = curve;
+  Writer episode{root};
+  episode_fields(s, episode);
   Json::Value parts(Json::arrayValue);
   for (const PartScore& p : s.parts) {
     Json::Value j(Json::objectValue);
-    j["truth_id"] = p.truth_id;
-    j["predicted_label"] = p.predicted_label;
-    j["iou"] = number(p.iou);
-    j["chamfer"] = number(p.chamfer);
-    j["truth_type"] = p.truth_type;
-    j["predicted_type"] = p.predicted_type;
-    j["joint_found"] = p.joint_found;
-    j["type_correct"] = p.type_correct;
-    j["axis_angle_deg"] = number(p.axis_angle_deg);
-    j["axis_position_error"] = number(p.axis_position_error);
-    j["state_error"] = number(p.state_error);
+    Writer part{j};
+    part_fields(p, part);
     parts.append(j);
   }
   root["parts"] = parts;
@@ -95,46 +142,21 @@ EpisodeScore score_from_json(const std::string& text, const std::string& file) {
   std::istringstream in(text);
   if (!Json::parseFromStream(builder, in, &root, &errors))
     throw std::runtime_error(file + ": not valid JSON: " + errors.substr(0, errors.find('\n')));
-  const Reader r{file};
   if (!root.isObject()) throw std::runtime_error(file + ": not a JSON object");
-  const int version = r.integer(root, "version");
+  const Reader episode{file, root};
+  int version = 0;
+  episode.field("version", version);
   if (version != kScoreJsonVersion)
     throw std::runtime_error(file + ": result version " + std::to_string(version) + ", this sfa reads version " +
                              std::to_string(kScoreJsonVersion));
   EpisodeScore s;
-  s.object_id = r.text(root, "object_id");
-  s.category = r.text(root, "category");
-  s.method = r.text(root, "method");
-  const Json::Value& seed = r.get(root, "seed");
-  if (!seed.isUInt64()) throw std::runtime_error(file + ": field 'seed' is not an unsigned integer");
-  s.seed = seed.asUInt64();
-  s.steps = r.integer(root, "steps");
-  s.optimal_steps = r.integer(root, "optimal_steps");
-  s.movable_joints = r.integer(root, "movable_joints");
-  s.optimal_action_ratio = r.real(root, "optimal_action_ratio");
-  s.mean_part_iou = r.real(root, "mean_part_iou");
-  s.seconds_total = r.real(root, "seconds_total");
-  const Json::Value& curve = r.get(root, "iou_after_step");
-  if (!curve.isArray()) throw std::runtime_error(file + ": field 'iou_after_step' is not an array");
-  for (const Json::Value& x : curve) {
-    if (!x.isNumeric() && !x.isNull()) throw std::runtime_error(file + ": 'iou_after_step' holds a non-number");
-    s.iou_after_step.push_back(x.isNull() ? std::numeric_limits<double>::quiet_NaN() : x.asDouble());
-  }
-  const Json::Value& parts = r.get(root, "parts");
-  if (!parts.isArray()) throw std::runtime_error(file + ": field 'parts' is not an array");
+  episode_fields(s, episode);
+  const Json::Value& parts = episode.get("parts");
+  if (!parts.isArray()) episode.wrong("parts", "an array");
   for (const Json::Value& j : parts) {
+    const Reader part{file, j};
     PartScore p;
-    p.truth_id = r.integer(j, "truth_id");
-    p.predicted_label = r.integer(j, "predicted_label");
-    p.iou = r.real(j, "iou");
-    p.chamfer = r.real(j, "chamfer");
-    p.truth_type = r.integer(j, "truth_type");
-    p.predicted_type = r.integer(j, "predicted_type");
-    p.joint_found = r.boolean(j, "joint_found");
-    p.type_correct = r.boolean(j, "type_correct");
-    p.axis_angle_deg = r.real(j, "axis_angle_deg");
-    p.axis_position_error = r.real(j, "axis_position_error");
-    p.state_error = r.real(j, "state_error");
+    part_fields(p, part);
     s.parts.push_back(p);
   }
   return s;
@@ -145,11 +167,7 @@ void write_score_json(const std::filesystem::path& file, const EpisodeScore& sco
 }
 
 EpisodeScore read_score_json(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(file.string() + ": cannot read");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  return score_from_json(buf.str(), file.string());
+  return score_from_json(core::read_text(file), file.string());
 }
 
 }  // namespace sfa::infer

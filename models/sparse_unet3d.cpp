@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "nn/point_transformer.h"  // nn::ModuleGroup
+#include "models/unet3d_levels.h"
 
 namespace sfa::models {
 
@@ -25,33 +25,19 @@ nn::SparseTensor SparseConvNormBlock3d::forward(const nn::SparseTensor& x) const
 }
 
 SparseUNet3d::SparseUNet3d(const UNet3dConfig& c, nn::Rng& rng) : config(c) {
+  check_unet3d_config(c, "SparseUNet3d");
   const auto& b = c.backbone;
-  if (c.in_channels < 1 || c.out_channels < 1 || b.widths.empty())
-    throw std::invalid_argument("SparseUNet3d: in/out channels must be positive and widths non-empty");
-  const size_t L = b.widths.size();
   auto enc_group = register_module("enc", std::make_shared<nn::ModuleGroup>());
   auto up_group = register_module("up", std::make_shared<nn::ModuleGroup>());
   auto dec_group = register_module("dec", std::make_shared<nn::ModuleGroup>());
-  int64_t in = c.in_channels;
-  for (size_t l = 0; l < L; ++l) {
-    enc.push_back(enc_group->add(std::to_string(l), std::make_shared<SparseConvNormBlock3d>(in, b.widths[l], b.norm, rng)));
-    in = b.widths[l];
-  }
-  for (size_t l = 0; l + 1 < L; ++l) {
-    up.push_back(up_group->add(std::to_string(l),
-                               std::make_shared<nn::SparseConvTranspose3d>(b.widths[l + 1], b.widths[l], true, rng)));
-    dec.push_back(dec_group->add(std::to_string(l),
-                                 std::make_shared<SparseConvNormBlock3d>(2 * b.widths[l], b.widths[l], b.norm, rng)));
-  }
+  build_unet3d_levels(
+      c, *enc_group, *up_group, *dec_group, enc, up, dec,
+      [&](int64_t in, int64_t out) { return std::make_shared<SparseConvNormBlock3d>(in, out, b.norm, rng); },
+      [&](int64_t in, int64_t out) { return std::make_shared<nn::SparseConvTranspose3d>(in, out, true, rng); });
   head = register_module("head", std::make_shared<nn::SparseConv3d>(b.widths[0], c.out_channels, 1, true, rng));
 }
 
-std::string SparseUNet3d::name() const {
-  std::string w;
-  for (int64_t x : config.backbone.widths) w += (w.empty() ? "" : ", ") + std::to_string(x);
-  return "SparseUNet3d(" + std::to_string(config.in_channels) + " -> " + std::to_string(config.out_channels) +
-         ", widths [" + w + "], " + norm_name(config.backbone.norm) + ")";
-}
+std::string SparseUNet3d::name() const { return unet3d_name("SparseUNet3d", config); }
 
 nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x) const {
   if (!x.level || !x.features.defined() || x.features.dim() != 2 || x.channels() != config.in_channels)

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "nn/point_transformer.h"  // nn::ModuleGroup
+#include "models/unet3d_levels.h"
 #include "tensor/ops.h"
 
 namespace sfa::models {
@@ -33,34 +33,19 @@ Tensor ConvNormBlock3d::forward(const Tensor& x) const {
 }
 
 UNet3d::UNet3d(const UNet3dConfig& c, nn::Rng& rng) : config(c) {
+  check_unet3d_config(c, "UNet3d");
   const auto& b = c.backbone;
-  if (c.in_channels < 1 || c.out_channels < 1 || b.widths.empty())
-    throw std::invalid_argument("UNet3d: in/out channels must be positive and widths non-empty");
-  const size_t L = b.widths.size();
   auto enc_group = register_module("enc", std::make_shared<nn::ModuleGroup>());
   auto up_group = register_module("up", std::make_shared<nn::ModuleGroup>());
   auto dec_group = register_module("dec", std::make_shared<nn::ModuleGroup>());
-  int64_t in = c.in_channels;
-  for (size_t l = 0; l < L; ++l) {
-    enc.push_back(enc_group->add(std::to_string(l),
-                                 std::make_shared<ConvNormBlock3d>(in, b.widths[l], b.norm, b.groups, rng)));
-    in = b.widths[l];
-  }
-  for (size_t l = 0; l + 1 < L; ++l) {
-    up.push_back(up_group->add(std::to_string(l), std::make_shared<nn::ConvTranspose3d>(
-                                                      b.widths[l + 1], b.widths[l], 2, 2, 0, 0, true, rng)));
-    dec.push_back(dec_group->add(
-        std::to_string(l), std::make_shared<ConvNormBlock3d>(2 * b.widths[l], b.widths[l], b.norm, b.groups, rng)));
-  }
+  build_unet3d_levels(
+      c, *enc_group, *up_group, *dec_group, enc, up, dec,
+      [&](int64_t in, int64_t out) { return std::make_shared<ConvNormBlock3d>(in, out, b.norm, b.groups, rng); },
+      [&](int64_t in, int64_t out) { return std::make_shared<nn::ConvTranspose3d>(in, out, 2, 2, 0, 0, true, rng); });
   head = register_module("head", std::make_shared<nn::Conv3d>(b.widths[0], c.out_channels, 1, 1, 0, true, rng));
 }
 
-std::string UNet3d::name() const {
-  std::string w;
-  for (int64_t x : config.backbone.widths) w += (w.empty() ? "" : ", ") + std::to_string(x);
-  return "UNet3d(" + std::to_string(config.in_channels) + " -> " + std::to_string(config.out_channels) +
-         ", widths [" + w + "], " + norm_name(config.backbone.norm) + ")";
-}
+std::string UNet3d::name() const { return unet3d_name("UNet3d", config); }
 
 Tensor UNet3d::forward(const Tensor& x) const {
   if (!x.defined() || x.dim() != 5 || x.size(1) != config.in_channels)

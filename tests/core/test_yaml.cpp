@@ -8,20 +8,14 @@
 #include <functional>
 
 #include "core/yaml_section.h"
+#include "tests/common/helpers.h"
 
 namespace sfa::core {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using sfa::testing::error_of;
 
 TEST(Yaml, RefusesEmptyFilesDirectoriesAndDuplicatedKeys) {
   const fs::path dir = fs::temp_directory_path() / ("sfa_core_yaml_" + std::to_string(getpid()));

@@ -12,6 +12,7 @@
 #include "datagen/dataset/reader.h"
 #include "datagen/dataset/writer.h"
 #include "small_dataset.h"
+#include "tests/common/helpers.h"
 
 namespace sfa::datagen::dataset {
 namespace {
@@ -28,14 +29,7 @@ void write_small(const fs::path& p, int resolution = 8) {
   w.close();
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using sfa::testing::error_of;
 
 TEST(DatasetRoundTrip, EveryFieldComesBackUnchanged) {
   for (int resolution : {8, 300}) {  // uint8 and uint16 voxel indices on disk

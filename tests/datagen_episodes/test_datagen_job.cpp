@@ -15,6 +15,7 @@
 #include "datagen/dataset/reader.h"
 #include "datagen/episodes/datagen_job.h"
 #include "datagen/episodes/object_sources.h"
+#include "tests/common/helpers.h"
 
 extern char** environ;
 
@@ -22,13 +23,6 @@ namespace sfa::datagen {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sfa_test_datagen_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 const char* kTinyConfig =
     "episode: {steps: 3}\n"
@@ -97,7 +91,7 @@ TEST(DatagenJobChild, RunFromEnvironment) {
 }
 
 TEST(DatagenJob, KilledRunResumesToTheSameFileAsACleanRunWithAnyThreadCount) {
-  const fs::path dir = temp_dir("resume");
+  const fs::path dir = sfa::testing::fresh_temp_dir("datagen", "resume");
   const DatagenResult clean = run_datagen(tiny_job(dir, "clean.h5", 10, 2));
   EXPECT_EQ(clean.episodes, 10u);
   EXPECT_EQ(clean.failed, 0u);
@@ -143,7 +137,7 @@ TEST(DatagenJob, KilledRunResumesToTheSameFileAsACleanRunWithAnyThreadCount) {
 }
 
 TEST(DatagenJob, ResumeWithOtherParametersAndExistingOutputAreRefused) {
-  const fs::path dir = temp_dir("refuse");
+  const fs::path dir = sfa::testing::fresh_temp_dir("datagen", "refuse");
   DatagenJob job = tiny_job(dir, "a.h5", 2, 1);
   fs::create_directories(dir / "a.h5.partial");
   std::ofstream(dir / "a.h5.partial" / "job.yaml") << "objects: something else\n";
@@ -165,7 +159,7 @@ TEST(DatagenJob, ResumeWithOtherParametersAndExistingOutputAreRefused) {
 }
 
 TEST(DatagenJob, FailingObjectsAreSkippedAndCounted) {
-  const fs::path dir = temp_dir("failures");
+  const fs::path dir = sfa::testing::fresh_temp_dir("datagen", "failures");
   const fs::path objects = dir / "objects";
   fs::create_directories(objects / "broken");
   std::ofstream(objects / "broken" / "mobility.urdf") << "<robot name='x'><link name=";  // malformed XML

@@ -9,22 +9,12 @@
 #include "datagen/objects/kinematics.h"
 #include "datagen/objects/load_object.h"
 #include "datagen/sim/simulation.h"
+#include "tests/datagen_sim/joint_push.h"
 
 namespace sfa::datagen {
 namespace {
 
 const std::filesystem::path kRealDir = std::filesystem::path(SFA_SHARED_DIR) / "partnet-mobility";
-
-// The first link with geometry in the subtree below `link` (PartNet helper links have none).
-int geometry_link_below(const ArticulatedObject& obj, int link) {
-  if (!obj.links[link].visual.faces.empty()) return link;
-  for (const auto& j : obj.joints)
-    if (j.parent_link == link) {
-      const int found = geometry_link_below(obj, j.child_link);
-      if (found >= 0) return found;
-    }
-  return -1;
-}
 
 class RealObjectPhysics : public ::testing::TestWithParam<const char*> {};
 
@@ -37,25 +27,13 @@ TEST_P(RealObjectPhysics, EveryMovableJointFollowsAPush) {
   int pushed = 0;
   for (int j : obj.movable_joints()) {
     const Joint& joint = obj.joints[j];
-    const int link = geometry_link_below(obj, joint.child_link);
-    ASSERT_GE(link, 0) << joint.name;
-    const Eigen::Isometry3d frame = rest_poses[joint.parent_link] * joint.origin;
-    const Eigen::Vector3d axis = frame.linear() * joint.axis, pivot = frame.translation();
-    // Direction of increasing q unless the rest state sits at the upper limit (scissors: [-0.6, 0]).
-    const double sign = (joint.upper - rest[j] >= rest[j] - joint.lower) ? 1.0 : -1.0;
-    Eigen::Vector3d best_point = Eigen::Vector3d::Zero(), best_dir = Eigen::Vector3d::Zero();
-    double best = -1;
-    for (const auto& v : obj.links[link].visual.vertices) {
-      const Eigen::Vector3d p = rest_poses[link] * v.cast<double>();
-      const Eigen::Vector3d motion = joint.type == JointType::Revolute ? Eigen::Vector3d(axis.cross(p - pivot))
-                                                                        : Eigen::Vector3d(axis);
-      const double score = joint.type == JointType::Revolute ? motion.norm() : axis.dot(p) * sign;
-      if (score > best) { best = score; best_point = p; best_dir = sign * motion.normalized(); }
-    }
+    const testing::JointPush push = testing::strongest_push(obj, rest, rest_poses, j);
+    ASSERT_GE(push.link, 0) << joint.name;
+    const double sign = push.sign;
     SimConfig config;
-    config.push_force = joint.type == JointType::Revolute ? 1.0 / best : 1.0;
+    config.push_force = push.force;
     Simulation sim(obj, config);
-    const PushResult r = sim.push(link, best_point, best_dir);  // its speed: scripts/bench.sh real_objects
+    const PushResult r = sim.push(push.link, push.point, push.dir);  // its speed: scripts/bench.sh real_objects
     const double threshold = joint.type == JointType::Revolute ? sim.config().moved_revolute
                                                                : sim.config().moved_prismatic;
     const double range = joint.continuous ? 1e9 : joint.upper - joint.lower;

@@ -16,18 +16,12 @@
 #include "infer/eval_job.h"
 #include "infer/score_json.h"
 #include "tests/infer/tiny_weights.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa::infer;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sfa_test_eval_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 // Every result file below `dir`, by path, with its timing zeroed (the only field that depends on the run).
 std::map<std::string, std::string> results(const fs::path& dir) {
@@ -64,7 +58,7 @@ TEST(EvalJob, MethodNames) {
 }
 
 TEST(EvalJob, TwoObjectsWriteEveryTableAndDoNotDependOnThreads) {
-  const fs::path root = temp_dir("tables");
+  const fs::path root = sfa::testing::fresh_temp_dir("eval", "tables");
   const fs::path weights = sfa::infer::testing::write_tiny_weights(root / "weights");
   EvalJob job = tiny_job(root / "two", weights);
   job.threads = 2;
@@ -102,7 +96,7 @@ TEST(EvalJob, TwoObjectsWriteEveryTableAndDoNotDependOnThreads) {
 }
 
 TEST(EvalJob, KilledRunResumesWithoutRecomputingFinishedObjects) {
-  const fs::path root = temp_dir("resume");
+  const fs::path root = sfa::testing::fresh_temp_dir("eval", "resume");
   const fs::path weights = sfa::infer::testing::write_tiny_weights(root / "weights");
   const fs::path out = root / "eval";
   const pid_t pid = fork();

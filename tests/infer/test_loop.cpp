@@ -20,19 +20,13 @@
 #include "infer/pipeline.h"
 #include "models/voxel_volume.h"
 #include "tests/infer/tiny_weights.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::infer;
 using sfa::infer::testing::write_tiny_weights;
 
 namespace {
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("sfa_test_loop_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 StepJoint revolute(Eigen::Vector3d axis, Eigen::Vector3d pivot, double amount) {
   StepJoint s;
@@ -148,7 +142,7 @@ class TruthPerception : public Perception {
 TEST(Loop, GroundTruthInPlaceOfTheNetsGivesTheExactModel) {
   // A procedural two-part object (a box with one lid or door) through a datagen episode: its recorded frames and
   // targets drive the Pipeline, with the truth as perception.
-  const std::filesystem::path dir = temp_dir("truth");
+  const std::filesystem::path dir = sfa::testing::fresh_temp_dir("loop", "truth");
   const datagen::ArticulatedObject obj =
       datagen::load_object(datagen::procedural::generate_object("Microwave", 11, dir, true));
   datagen::DatagenConfig config = default_datagen_config();
@@ -202,7 +196,7 @@ TEST(Loop, GroundTruthInPlaceOfTheNetsGivesTheExactModel) {
 }
 
 TEST(Loop, TinyNetsRunTheWholeLoopAndWriteEveryFile) {
-  const std::filesystem::path dir = temp_dir("tiny");
+  const std::filesystem::path dir = sfa::testing::fresh_temp_dir("loop", "tiny");
   InferJob job;
   job.procedural_category = "Microwave";
   job.object_seed = 4;
@@ -231,7 +225,7 @@ TEST(Loop, TinyNetsRunTheWholeLoopAndWriteEveryFile) {
 }
 
 TEST(Loop, TheOraclePolicyMovesAnUndiscoveredPart) {
-  const std::filesystem::path dir = temp_dir("oracle");
+  const std::filesystem::path dir = sfa::testing::fresh_temp_dir("loop", "oracle");
   const datagen::ArticulatedObject obj =
       datagen::load_object(datagen::procedural::generate_object("StorageFurniture", 2, dir, true));
   EpisodeOptions opt;
@@ -250,7 +244,7 @@ TEST(Loop, TheOraclePolicyMovesAnUndiscoveredPart) {
 }
 
 TEST(Loop, MissingOrMismatchedWeightsAreOneClearError) {
-  const std::filesystem::path dir = temp_dir("weights");
+  const std::filesystem::path dir = sfa::testing::fresh_temp_dir("loop", "weights");
   try {
     load_inference_nets(dir);
     FAIL() << "no error";

@@ -10,17 +10,11 @@
 #include "infer/infer_job.h"
 #include "infer/recorded_clouds.h"
 #include "tests/infer/tiny_weights.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa::infer;
 
 namespace {
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("sfa_test_recorded_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 // An ASCII PLY of the surface of an axis-aligned box (points on a regular grid of each face), colour (200, 120, 80).
 void write_box_ply(const std::filesystem::path& file, Eigen::Vector3f centre, Eigen::Vector3f half, int per_side,
@@ -48,7 +42,7 @@ void write_box_ply(const std::filesystem::path& file, Eigen::Vector3f centre, Ei
 }  // namespace
 
 TEST(RecordedClouds, PlyPointsAndColoursAreRead) {
-  const auto dir = temp_dir("read");
+  const auto dir = sfa::testing::fresh_temp_dir("recorded", "read");
   write_box_ply(dir / "a.ply", {0.1f, 0.2f, 0.3f}, {0.5f, 0.4f, 0.3f}, 10);
   const RecordedCloud c = read_recorded_cloud(dir / "a.ply");
   ASSERT_EQ(c.xyz.size(), 600u);
@@ -62,7 +56,7 @@ TEST(RecordedClouds, PlyPointsAndColoursAreRead) {
 }
 
 TEST(RecordedClouds, FolderOrderAndErrors) {
-  const auto dir = temp_dir("folder");
+  const auto dir = sfa::testing::fresh_temp_dir("recorded", "folder");
   write_box_ply(dir / "step_001.ply", {0, 0, 0}, {0.5f, 0.5f, 0.5f}, 8);
   EXPECT_THROW(list_recorded_clouds(dir), std::runtime_error);  // one cloud is not an episode
   write_box_ply(dir / "step_000.ply", {0, 0, 0}, {0.5f, 0.5f, 0.5f}, 8);
@@ -83,7 +77,7 @@ TEST(RecordedClouds, FolderOrderAndErrors) {
 }
 
 TEST(RecordedClouds, PerceptionOnlyRunWritesEveryFileAndRejectsNan) {
-  const auto dir = temp_dir("run");
+  const auto dir = sfa::testing::fresh_temp_dir("recorded", "run");
   const auto obs = dir / "obs";
   std::filesystem::create_directories(obs);
   write_box_ply(obs / "step_000.ply", {0, 0, 0}, {0.8f, 0.8f, 0.6f}, 30);

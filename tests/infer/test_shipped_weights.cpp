@@ -12,6 +12,7 @@
 #include "datagen/procedural/categories.h"
 #include "infer/default_config.h"
 #include "infer/episode.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::infer;
@@ -20,13 +21,6 @@ namespace {
 
 const std::filesystem::path kWeights = std::filesystem::path(SFA_TEST_DATA) / ".." / ".." / "weights";
 const std::filesystem::path kFixture = std::filesystem::path(SFA_TEST_DATA) / "shipped_weights_step.txt";
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("sfa_test_shipped_" + name + "_" + std::to_string(::getpid()));
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
-}
 
 }  // namespace
 
@@ -38,7 +32,7 @@ TEST(ShippedWeights, LoadAndShareTheCpuSmallGrid) {
 }
 
 TEST(ShippedWeights, OneLearnedStepGivesTheRecordedAction) {
-  const std::filesystem::path dir = temp_dir("step");
+  const std::filesystem::path dir = sfa::testing::fresh_temp_dir("shipped", "step");
   const datagen::ArticulatedObject obj =
       datagen::load_object(datagen::procedural::generate_object("Microwave", 1, dir, true));
   EpisodeOptions opt;
@@ -69,7 +63,7 @@ TEST(ShippedWeights, OneLearnedStepGivesTheRecordedAction) {
 }
 
 TEST(Demo, OneStepWritesEveryFile) {
-  const std::filesystem::path out = temp_dir("demo") / "demo-out";
+  const std::filesystem::path out = sfa::testing::fresh_temp_dir("shipped", "demo") / "demo-out";
   const std::string cmd = std::string(SFA_BINARY) + " demo --steps 1 --quiet --weights " + kWeights.string() +
                           " --out " + out.string() + " > " + out.string() + ".log 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

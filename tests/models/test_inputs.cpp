@@ -9,6 +9,7 @@
 #include "models/point_input.h"
 #include "models/voxel_volume.h"
 #include "tensor/ops.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::models;
@@ -21,15 +22,7 @@ VoxelGrid grid4() {  // [-1.5, 1.5]^3 at v = 4: voxel size 0.75, boundaries -1.5
   return g;
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using sfa::testing::error_of;
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "nn/optim.h"
 #include "tensor/autograd.h"
 #include "tensor/ops.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::models;
@@ -231,15 +232,7 @@ std::string temp_path(const std::string& name) {
   return (dir / name).string();
 }
 
-template <class F>
-std::string error_of(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using sfa::testing::error_of;
 
 }  // namespace
 

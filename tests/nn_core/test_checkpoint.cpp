@@ -15,6 +15,7 @@
 #include "nn/linear.h"
 #include "nn/loss.h"
 #include "tensor/ops.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::nn;
@@ -84,14 +85,7 @@ void expect_bit_identical(const NamedTensors& a, const NamedTensors& b) {
   }
 }
 
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
+using sfa::testing::error_of;
 
 }  // namespace
 

@@ -17,10 +17,12 @@
 #include "train/run_log.h"
 #include "train/train_config.h"
 #include "train/trainer.h"
+#include "tests/common/helpers.h"
 
 using namespace sfa;
 using namespace sfa::train;
 namespace fs = std::filesystem;
+using sfa::testing::error_of;
 
 namespace {
 
@@ -64,14 +66,6 @@ class TrainerTest : public ::testing::Test {
     o.out_dir = (root_ / out).string();
     o.progress = false;
     return o;
-  }
-  static std::string error_of(const std::function<void()>& f) {
-    try {
-      f();
-    } catch (const std::exception& e) {
-      return e.what();
-    }
-    return "";
   }
   static fs::path root_;
 };

@@ -188,162 +188,230 @@ void write_curves(const std::string& log_path, const std::string& png_path, cons
   core::write_png(png_path, render_plot(panels));
 }
 
-TrainResult run_training(const TrainOptions& o) {
-  // --- 1. validate everything before any work ------------------------------------------------------------
+namespace {
+
+// What step 1 checked and opened: the config (with the run's seed), both datasets and their samples, the run folder.
+struct RunSetup {
+  TrainConfig cfg;
+  uint64_t seed = 0;
+  std::unique_ptr<ds::DatasetReader> train_reader, val_reader;
+  std::vector<SampleRef> samples, val_samples;
+  fs::path out;
+  std::string ckpt;          // the run folder's training checkpoint
+  bool export_file = false;  // --export names the .h5 file itself (one-net tasks), not a folder
+};
+
+// 1. Everything is validated before any work: the config and its task, both datasets against the nets' grid, the
+// run folder (no run there unless --resume) and the export target; then the folders are created.
+RunSetup validate_run(const TrainOptions& o) {
+  RunSetup s;
   const TrainConfig config = load_train_config(o.config_path);
   if (config.task != o.task)
     throw std::invalid_argument(o.config_path + ": key 'task' is " + task_name(config.task) + ", but `sfa train " +
                                 task_name(o.task) + "` was run");
-  const uint64_t seed = o.seed.value_or(config.seed);
-  TrainConfig cfg = config;
-  cfg.seed = seed;
-  const auto train_reader = open_dataset("--data", o.data_path, cfg);
-  const auto val_reader = open_dataset("--val", o.val_path, cfg);
+  s.seed = o.seed.value_or(config.seed);
+  s.cfg = config;
+  s.cfg.seed = s.seed;
+  s.train_reader = open_dataset("--data", o.data_path, s.cfg);
+  s.val_reader = open_dataset("--val", o.val_path, s.cfg);
   if (o.out_dir.empty()) throw std::invalid_argument("--out is required");
-  const fs::path out(o.out_dir);
-  const std::string ckpt = (out / kCheckpointFile).string();
-  if (!o.resume && fs::exists(ckpt))
+  s.out = fs::path(o.out_dir);
+  s.ckpt = (s.out / kCheckpointFile).string();
+  if (!o.resume && fs::exists(s.ckpt))
     throw std::runtime_error(o.out_dir + ": already holds a run (" + kCheckpointFile +
                              "); pass --resume to continue it or choose another --out");
-  const std::vector<SampleRef> samples = list_samples(*train_reader, cfg.task, cfg.max_train_samples);
-  const std::vector<SampleRef> val_samples = list_samples(*val_reader, cfg.task, cfg.max_val_samples);
-  fs::create_directories(out);
+  s.samples = list_samples(*s.train_reader, s.cfg.task, s.cfg.max_train_samples);
+  s.val_samples = list_samples(*s.val_reader, s.cfg.task, s.cfg.max_val_samples);
+  fs::create_directories(s.out);
   // --export: a folder (<dir>/<net>.h5 per net), or for the one-net tasks the file itself (weights/joint.h5).
-  const bool export_file = fs::path(o.export_dir).extension() == ".h5";
-  if (export_file && cfg.task == Task::Action)
+  s.export_file = fs::path(o.export_dir).extension() == ".h5";
+  if (s.export_file && s.cfg.task == Task::Action)
     throw std::invalid_argument("--export " + o.export_dir +
                                 ": the action task trains two nets (hold, push); give a folder, it gets hold.h5 and "
                                 "push.h5");
   if (!o.export_dir.empty()) {
-    const fs::path dir = export_file ? fs::path(o.export_dir).parent_path() : fs::path(o.export_dir);
+    const fs::path dir = s.export_file ? fs::path(o.export_dir).parent_path() : fs::path(o.export_dir);
     if (!dir.empty()) fs::create_directories(dir);
   }
+  return s;
+}
 
-  nn::Rng init_rng(core::combine_seed(seed, kInitStream));
-  std::unique_ptr<TrainTask> task = make_task(cfg, init_rng);
-  NetGroup& nets = task->nets();
-  std::unique_ptr<nn::Optimizer> opt = make_optimizer(cfg.optimizer, nets.named_parameters());
-  std::unique_ptr<nn::LRSchedule> schedule = make_schedule(cfg, *opt);
-  const std::vector<Tensor> params = nets.parameters();
+// One run after validation: the nets, optimizer, schedule, log and progress bar, and steps 2-4 (trainer.h).
+class TrainingRun {
+ public:
+  TrainingRun(const TrainOptions& o, RunSetup setup);
+  TrainingRun(const TrainingRun&) = delete;  // the task and the batch specs point at cfg_
+  TrainingRun& operator=(const TrainingRun&) = delete;
+  TrainResult run();
 
-  ResumeState state;
-  if (o.resume) state = load_resume(ckpt, cfg, seed, nets, *opt);
+ private:
+  bool train_epoch(int64_t epoch);  // 2.; false when --stop-after stopped the run (checkpoint written)
+  void train_step(const Batch& batch, int64_t epoch);
+  void validate(int64_t epoch);     // 3.
+  void checkpoint();
+  void write_inference_checkpoints();  // 4.
+
+  const TrainOptions& o_;
+  RunSetup s_;
+  const TrainConfig& cfg_ = s_.cfg;
+  nn::Rng init_rng_;
+  std::unique_ptr<TrainTask> task_;
+  NetGroup& nets_;
+  std::unique_ptr<nn::Optimizer> opt_;
+  std::unique_ptr<nn::LRSchedule> schedule_;
+  std::vector<Tensor> params_;
+  ResumeState state_;
+  std::unique_ptr<RunLog> log_;
+  int64_t steps_per_epoch_ = 0;
+  std::unique_ptr<ProgressBar> bar_;
+  TrainResult result_;
+  int64_t step_ = 0, validated_ = 0;
+};
+
+TrainingRun::TrainingRun(const TrainOptions& o, RunSetup setup)
+    : o_(o),
+      s_(std::move(setup)),
+      init_rng_(core::combine_seed(s_.seed, kInitStream)),
+      task_(make_task(s_.cfg, init_rng_)),
+      nets_(task_->nets()),
+      opt_(make_optimizer(cfg_.optimizer, nets_.named_parameters())),
+      schedule_(make_schedule(cfg_, *opt_)),
+      params_(nets_.parameters()) {
+  if (o.resume) state_ = load_resume(s_.ckpt, cfg_, s_.seed, nets_, *opt_);
   {
-    std::ofstream copy(out / kConfigCopyFile);
-    copy << cfg.text;
+    std::ofstream copy(s_.out / kConfigCopyFile);
+    copy << cfg_.text;
   }
-  const std::vector<std::string> columns = log_columns(*task);
-  RunLog log((out / kLogFile).string(), columns, o.resume ? state.step : -1, state.validated_epochs);
+  log_ = std::make_unique<RunLog>((s_.out / kLogFile).string(), log_columns(*task_), o.resume ? state_.step : -1,
+                                  state_.validated_epochs);
+  steps_per_epoch_ = BatchLoader::batch_count(s_.samples.size(), cfg_.batch_size);
+  bar_ = std::make_unique<ProgressBar>(o.progress, steps_per_epoch_ * cfg_.epochs, state_.step);
+  bar_->message("sfa train " + std::string(task_name(cfg_.task)) + ": " + std::to_string(s_.samples.size()) +
+                " training samples, " + std::to_string(s_.val_samples.size()) + " validation samples, " +
+                std::to_string(steps_per_epoch_) + " steps per epoch, " + std::to_string(nets_.parameter_count()) +
+                " parameters" + (o.resume ? ", resumed at step " + std::to_string(state_.step) : std::string()));
+  step_ = state_.step;
+  validated_ = state_.validated_epochs;
+}
 
-  const int64_t spe = BatchLoader::batch_count(samples.size(), cfg.batch_size);
-  const int64_t total = spe * cfg.epochs;
-  ProgressBar bar(o.progress, total, state.step);
-  bar.message("sfa train " + std::string(task_name(cfg.task)) + ": " + std::to_string(samples.size()) +
-              " training samples, " + std::to_string(val_samples.size()) + " validation samples, " +
-              std::to_string(spe) + " steps per epoch, " + std::to_string(nets.parameter_count()) + " parameters" +
-              (o.resume ? ", resumed at step " + std::to_string(state.step) : std::string()));
-
-  TrainResult result;
-  int64_t step = state.step, validated = state.validated_epochs;
-  auto checkpoint = [&] {
-    nn::CheckpointMeta meta;
-    meta.config = state_yaml(cfg, seed, validated);
-    meta.train_step = step;
-    std::lock_guard<std::mutex> lock(core::h5::hdf5_mutex());  // the loader thread may be reading the dataset
-    nn::save_checkpoint(ckpt, nets, meta, opt.get());
-  };
-  auto curves = [&] {
-    write_curves((out / kLogFile).string(), (out / kCurvesFile).string(), task->loss_names(), task->metric_names());
-  };
-  bool stopped = false;
-
+TrainResult TrainingRun::run() {
   // A run stopped right after an epoch's last step has that epoch's validation still to do.
-  int64_t start_epoch = step / spe;
-  if (step > 0 && step % spe == 0 && validated < start_epoch) --start_epoch;
-  for (int64_t epoch = start_epoch; epoch < cfg.epochs && !stopped; ++epoch) {
-    if (schedule) schedule->set_epoch(epoch);
-    // --- 2. training steps of this epoch ---------------------------------------------------------------
-    const int64_t first_batch = step - epoch * spe;
-    if (first_batch < spe) {
-      nets.train();
-      BatchSpec spec{&cfg, task->grid(), true, kTrainSampleStream, epoch};
-      BatchLoader loader(*train_reader, spec, epoch_order(samples, seed, epoch), cfg.batch_size, first_batch,
-                         cfg.prefetch);
-      while (std::unique_ptr<Batch> batch = loader.next()) {
-        opt->zero_grad();
-        std::vector<Tensor> losses = task->losses(*batch);
-        const double loss = losses[0].item();
-        if (!std::isfinite(loss))
-          throw std::runtime_error("training diverged: loss is " + std::to_string(loss) + " at step " +
-                                   std::to_string(step + 1) + " (lower optimizer.lr in " + cfg.source + ")");
-        losses[0].backward();
-        const double grad_norm =
-            cfg.optimizer.grad_clip > 0 ? nn::clip_grad_norm(params, cfg.optimizer.grad_clip) : NAN;
-        opt->step();
-        ++step;
-        bar.update(epoch, cfg.epochs, step, loss, batch->samples);
-        LogRow row{step, epoch, "train", {}};
-        const std::vector<std::string> names = task->loss_names();
-        for (size_t i = 0; i < names.size(); ++i) row.values[names[i]] = losses[i].item();
-        row.values["lr"] = opt->lr();
-        if (std::isfinite(grad_norm)) row.values["grad_norm"] = grad_norm;
-        row.values["samples_per_s"] = bar.samples_per_second();
-        log.write(row);
-        result.step_losses.push_back(loss);
-        const bool stop_now = o.stop_after_steps > 0 && step >= o.stop_after_steps;
-        if (step % cfg.checkpoint_every == 0 || stop_now) checkpoint();
-        if (stop_now) {
-          stopped = true;
-          break;
-        }
-      }
+  int64_t start_epoch = step_ / steps_per_epoch_;
+  if (step_ > 0 && step_ % steps_per_epoch_ == 0 && validated_ < start_epoch) --start_epoch;
+  bool stopped = false;
+  for (int64_t epoch = start_epoch; epoch < cfg_.epochs; ++epoch) {
+    if (schedule_) schedule_->set_epoch(epoch);
+    if (!train_epoch(epoch)) {
+      stopped = true;
+      break;
     }
-    if (stopped) break;
-    // --- 3. validation after the epoch -----------------------------------------------------------------
-    if (validated <= epoch) {
-      nets.eval();
-      NoGrad no_grad;
-      MetricTable table;
-      BatchSpec spec{&cfg, task->grid(), false, kValSampleStream, 0};
-      BatchLoader loader(*val_reader, spec, val_samples, cfg.batch_size, 0, cfg.prefetch);
-      while (std::unique_ptr<Batch> batch = loader.next()) task->evaluate(*batch, table);
-      LogRow row{step, epoch, "val", {}};
-      std::string line = "epoch " + std::to_string(epoch + 1) + " validation:";
-      for (const auto& [name, value] : table.means()) {
-        row.values[name] = value;
-        char buf[64];
-        std::snprintf(buf, sizeof buf, " %s %.4g", name.c_str(), value);
-        line += buf;
-      }
-      log.write(row);
-      result.last_validation = table.means();
-      validated = epoch + 1;
-      bar.message(line);
-      nets.train();
-    }
+    if (validated_ <= epoch) validate(epoch);
     checkpoint();
-    curves();
+    write_curves((s_.out / kLogFile).string(), (s_.out / kCurvesFile).string(), task_->loss_names(),
+                 task_->metric_names());
   }
   if (!stopped) {
-    // --- 4. inference checkpoints ------------------------------------------------------------------------
-    nets.eval();
-    for (const auto& [name, net] : nets.nets()) {
-      const std::string path = (out / (name + ".h5")).string();
-      models::save_model(path, *net);
-      result.exported.push_back(path);
-      if (!o.export_dir.empty()) {
-        const std::string exported =
-            export_file ? o.export_dir : (fs::path(o.export_dir) / (name + ".h5")).string();
-        models::save_model(exported, *net);
-        result.exported.push_back(exported);
-      }
-    }
-    bar.message("done: " + std::to_string(step) + " steps; run folder " + o.out_dir);
+    write_inference_checkpoints();
+    bar_->message("done: " + std::to_string(step_) + " steps; run folder " + o_.out_dir);
   } else {
-    bar.message("stopped after step " + std::to_string(step) + " (checkpoint written; continue with --resume)");
+    bar_->message("stopped after step " + std::to_string(step_) + " (checkpoint written; continue with --resume)");
   }
-  result.steps = step;
-  return result;
+  result_.steps = step_;
+  return std::move(result_);
+}
+
+bool TrainingRun::train_epoch(int64_t epoch) {
+  const int64_t first_batch = step_ - epoch * steps_per_epoch_;
+  if (first_batch >= steps_per_epoch_) return true;  // trained before a resume; only its validation may be left
+  nets_.train();
+  BatchSpec spec{&cfg_, task_->grid(), true, kTrainSampleStream, epoch};
+  BatchLoader loader(*s_.train_reader, spec, epoch_order(s_.samples, s_.seed, epoch), cfg_.batch_size, first_batch,
+                     cfg_.prefetch);
+  while (std::unique_ptr<Batch> batch = loader.next()) {
+    train_step(*batch, epoch);
+    const bool stop_now = o_.stop_after_steps > 0 && step_ >= o_.stop_after_steps;
+    if (step_ % cfg_.checkpoint_every == 0 || stop_now) checkpoint();
+    if (stop_now) return false;
+  }
+  return true;
+}
+
+// Forward, loss, backward, gradient clipping, optimizer step; then the progress bar and the step's CSV row.
+void TrainingRun::train_step(const Batch& batch, int64_t epoch) {
+  opt_->zero_grad();
+  std::vector<Tensor> losses = task_->losses(batch);
+  const double loss = losses[0].item();
+  if (!std::isfinite(loss))
+    throw std::runtime_error("training diverged: loss is " + std::to_string(loss) + " at step " +
+                             std::to_string(step_ + 1) + " (lower optimizer.lr in " + cfg_.source + ")");
+  losses[0].backward();
+  const double grad_norm = cfg_.optimizer.grad_clip > 0 ? nn::clip_grad_norm(params_, cfg_.optimizer.grad_clip) : NAN;
+  opt_->step();
+  ++step_;
+  bar_->update(epoch, cfg_.epochs, step_, loss, batch.samples);
+  LogRow row{step_, epoch, "train", {}};
+  const std::vector<std::string> names = task_->loss_names();
+  for (size_t i = 0; i < names.size(); ++i) row.values[names[i]] = losses[i].item();
+  row.values["lr"] = opt_->lr();
+  if (std::isfinite(grad_norm)) row.values["grad_norm"] = grad_norm;
+  row.values["samples_per_s"] = bar_->samples_per_second();
+  log_->write(row);
+  result_.step_losses.push_back(loss);
+}
+
+// Validation loss and task metrics over the whole validation set (no augmentation, no gradients): a CSV row and a
+// line under the progress bar.
+void TrainingRun::validate(int64_t epoch) {
+  nets_.eval();
+  NoGrad no_grad;
+  MetricTable table;
+  BatchSpec spec{&cfg_, task_->grid(), false, kValSampleStream, 0};
+  BatchLoader loader(*s_.val_reader, spec, s_.val_samples, cfg_.batch_size, 0, cfg_.prefetch);
+  while (std::unique_ptr<Batch> batch = loader.next()) task_->evaluate(*batch, table);
+  LogRow row{step_, epoch, "val", {}};
+  std::string line = "epoch " + std::to_string(epoch + 1) + " validation:";
+  for (const auto& [name, value] : table.means()) {
+    row.values[name] = value;
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " %s %.4g", name.c_str(), value);
+    line += buf;
+  }
+  log_->write(row);
+  result_.last_validation = table.means();
+  validated_ = epoch + 1;
+  bar_->message(line);
+  nets_.train();
+}
+
+void TrainingRun::checkpoint() {
+  nn::CheckpointMeta meta;
+  meta.config = state_yaml(cfg_, s_.seed, validated_);
+  meta.train_step = step_;
+  std::lock_guard<std::mutex> lock(core::h5::hdf5_mutex());  // the loader thread may be reading the dataset
+  nn::save_checkpoint(s_.ckpt, nets_, meta, opt_.get());
+}
+
+// `<net>.h5` (model config + weights) in the run folder and, with --export, there too.
+void TrainingRun::write_inference_checkpoints() {
+  nets_.eval();
+  for (const auto& [name, net] : nets_.nets()) {
+    const std::string path = (s_.out / (name + ".h5")).string();
+    models::save_model(path, *net);
+    result_.exported.push_back(path);
+    if (!o_.export_dir.empty()) {
+      const std::string exported =
+          s_.export_file ? o_.export_dir : (fs::path(o_.export_dir) / (name + ".h5")).string();
+      models::save_model(exported, *net);
+      result_.exported.push_back(exported);
+    }
+  }
+}
+
+}  // namespace
+
+TrainResult run_training(const TrainOptions& o) {
+  TrainingRun run(o, validate_run(o));
+  return run.run();
 }
 
 }  // namespace sfa::train

@@ -142,19 +142,24 @@ Handle open_group(hid_t loc, const std::string& name, const std::string& file) {
   return g;
 }
 
+// Native order, sorted here: HDF5 1.10's name-ordered calls (H5Lget_name_by_idx with H5_ITER_INC) first copy the
+// links of a dense group into a table and, when a damaged file's stored link count exceeds the links found, free
+// the table's never-written entries (ASan: a wild free in H5G__link_release_table, from the checkpoint mutation
+// test). Native order walks the name B-tree and builds no table.
 std::vector<std::string> child_names(hid_t group, const std::string& file) {
-  H5G_info_t info;
-  if (H5Gget_info(group, &info) < 0) fail(file, "cannot list group (file truncated or corrupt?)");
   std::vector<std::string> names;
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (n < 0) fail(file, "cannot read a link name (file truncated or corrupt?)");
-    std::string s(static_cast<size_t>(n) + 1, '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), s.size(), H5P_DEFAULT);
-    s.resize(static_cast<size_t>(n));
-    names.push_back(s);
-  }
-  std::sort(names.begin(), names.end());
+  auto collect = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+    try {
+      static_cast<std::vector<std::string>*>(out)->emplace_back(name);
+      return 0;
+    } catch (...) {  // no exception may cross HDF5's C frames
+      return -1;
+    }
+  };
+  hsize_t next = 0;
+  if (H5Literate(group, H5_INDEX_NAME, H5_ITER_NATIVE, &next, collect, &names) < 0)
+    fail(file, "cannot list group (file truncated or corrupt?)");
+  std::sort(names.begin(), names.end());  // byte order, as HDF5's name index (strcmp)
   return names;
 }
 

@@ -137,21 +137,6 @@ void write_tensor(hid_t group, const std::string& name, const Tensor& t, const s
     fail(path, "cannot write dataset " + name);
 }
 
-std::vector<std::string> member_names(hid_t group, const std::string& path, const std::string& gname) {
-  H5G_info_t info;
-  if (H5Gget_info(group, &info) < 0) fail(path, "cannot list group " + gname);
-  std::vector<std::string> names;
-  for (hsize_t i = 0; i < info.nlinks; ++i) {
-    const ssize_t n = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
-    if (n < 0) fail(path, "cannot list group " + gname);
-    std::string s(n + 1, '\0');
-    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, s.data(), n + 1, H5P_DEFAULT);
-    s.resize(n);
-    names.push_back(s);
-  }
-  return names;
-}
-
 // A dataset's shape and dtype as stored.
 struct StoredInfo {
   Shape shape;
@@ -177,7 +162,7 @@ StoredInfo stored_info(hid_t ds, const std::string& path, const std::string& nam
   return info;
 }
 
-// Reads every dataset of a group into new tensors (names in HDF5's name order).
+// Reads every dataset of a group into new tensors (names in byte order).
 NamedTensors read_group(hid_t file, const char* gname, const std::string& path) {
   Handle group = checked(H5Gopen2(file, gname, H5P_DEFAULT), H5Gclose, path, std::string("no group ") + gname);
   // Tensors are stored uncompressed, so none can hold more bytes than the file: a larger declared shape is damage,
@@ -185,7 +170,7 @@ NamedTensors read_group(hid_t file, const char* gname, const std::string& path) 
   hsize_t file_bytes = 0;
   if (H5Fget_filesize(file, &file_bytes) < 0) fail(path, "cannot get the file size");
   NamedTensors out;
-  for (const std::string& name : member_names(group.id(), path, gname)) {
+  for (const std::string& name : core::h5::child_names(group.id(), path)) {
     Handle ds = checked(H5Dopen2(group.id(), name.c_str(), H5P_DEFAULT), H5Dclose, path,
                       std::string("cannot open ") + gname + "/" + name + " as a dataset");
     const StoredInfo info = stored_info(ds.id(), path, name);

@@ -34,7 +34,8 @@ void check_frame(const Frame& f) {
 }  // namespace
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
-                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng) {
+                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
+                      const std::vector<FailedPush>& failed) {
   check_frame(frame);
   NoGrad no_grad;
   const models::VoxelGrid& grid = hold.config().grid;
@@ -55,20 +56,37 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
   a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[a.hold_index])));
 
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
-  const std::vector<float> flow = push.forward(models::make_push_input(frame.points, at_points, h)).to_vector<float>();
+  const models::PushHead head = push.config().push_head;
+  const Tensor output = push.forward(models::make_push_input(frame.points, at_points, h));
+  const std::vector<double> scores = models::push_scores(output, head);
+  const std::vector<float> flow = models::split_push_output(output, head).flow.clone().to_vector<float>();
+  auto flow_at = [&](int64_t i) { return Eigen::Vector3f(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]); };
+  // Push memory: near earlier failed pushes, +1 = push as predicted, -1 = the other sign (only the predicted
+  // sign failed there), 0 = skip (both signs failed there).
+  auto memory_sign = [&](int64_t i) {
+    if (!config.push_memory || failed.empty()) return 1;
+    const Eigen::Vector3f p = point_of(frame, static_cast<int>(i)), d = flow_at(i);
+    bool same = false, opposite = false;
+    for (const FailedPush& f : failed) {
+      if ((f.point - p).norm() > config.memory_radius) continue;
+      (f.direction.dot(d) >= 0 ? same : opposite) = true;
+    }
+    return same && opposite ? 0 : same ? -1 : 1;
+  };
   double best = -1;
-  for (int64_t i = 0; i < n; ++i) {
-    if (i == a.hold_index) continue;
-    const double m = std::sqrt(double(flow[3 * i]) * flow[3 * i] + double(flow[3 * i + 1]) * flow[3 * i + 1] +
-                               double(flow[3 * i + 2]) * flow[3 * i + 2]);
-    if (m > best) {
-      best = m;
+  int sign = 1;
+  for (int pass = 0; pass < 2 && best < 0; ++pass)  // pass 1 only when memory ruled out every point
+    for (int64_t i = 0; i < n; ++i) {
+      if (i == a.hold_index) continue;
+      const int s = pass == 0 ? memory_sign(i) : 1;
+      if (s == 0 || scores[i] <= best) continue;
+      best = scores[i];
+      sign = s;
       a.push_index = static_cast<int>(i);
     }
-  }
   a.push_point = point_of(frame, a.push_index);
   a.push_score = best;
-  const Eigen::Vector3f d(flow[3 * a.push_index], flow[3 * a.push_index + 1], flow[3 * a.push_index + 2]);
+  const Eigen::Vector3f d = flow_at(a.push_index) * static_cast<float>(sign);
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
   return a;
 }

@@ -1,11 +1,14 @@
 // Choosing an action from an observation (paper §III-A, SPEC §4 "At inference"):
 //  * learned: hold = a uniform draw among the top_k points of the hold score sigmoid(HoldNet(P_t ⊕ H_t(p)));
-//    push = the point of largest predicted flow ‖PushNet(hold input ⊕ |p − hold|)‖, direction = that flow's;
+//    push = the point of largest push score (models::push_scores), direction = its predicted flow's;
+//    with push memory (this project's deviation, docs/infer.md) a push that moved nothing is not repeated: near a
+//    failed push the other sign is tried, and once both failed there the region is skipped;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
 // The oracle (GT-Act) needs the simulator's ground truth and lives in the simulated driver (infer/episode.cpp).
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "infer/perception.h"
 #include "models/action_nets.h"
@@ -24,10 +27,19 @@ struct Action {
 struct LearnedPolicyConfig {
   int top_k = 100;            // paper: uniform among the 100 best hold scores
   bool zero_history = false;  // the NoHistory ablation: H_t at the points zeroed
+  bool push_memory = true;    // remember pushes that moved nothing (false = the paper's memoryless policy)
+  double memory_radius = 0.15;  // normalised units: a push point this close to a failed one is "the same place"
+};
+
+// A push after which perception saw no motion.
+struct FailedPush {
+  Eigen::Vector3f point = Eigen::Vector3f::Zero();
+  Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  // unit
 };
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
-                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng);
+                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
+                      const std::vector<FailedPush>& failed = {});
 Action random_action(const Frame& frame, nn::Rng& rng);
 
 }  // namespace sfa::infer

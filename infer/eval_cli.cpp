@@ -38,7 +38,9 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str()
       ->check(whole_number_range(0, 18446744073709551615.0L));
   cmd->add_option("--out", job->out_dir, "output folder (a rerun resumes it)")->capture_default_str();
-  cmd->add_option("--methods", *methods, "comma-separated subset of sfa,gt-act,random-act,no-history,heuristic")
+  cmd->add_option("--methods", *methods,
+                  "comma-separated subset of sfa,gt-act,random-act,no-history,heuristic,no-memory (no-memory: sfa "
+                  "without the push memory, the paper's policy; not in the default set)")
       ->capture_default_str();
   cmd->add_option("--threads", job->threads, "objects evaluated in parallel (0: OpenMP default)")
       ->capture_default_str()

@@ -44,6 +44,7 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
     o.pipeline.policy.zero_history = true;
     o.pipeline.perception.zero_history = true;
   }
+  if (method == "no-memory") o.pipeline.policy.push_memory = false;  // sfa with the paper's memoryless policy
   return o;
 }
 
@@ -63,7 +64,8 @@ std::string job_text(const EvalJob& job) {
 }  // namespace
 
 const std::vector<std::string>& eval_method_names() {
-  static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic"};
+  static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
+                                                 "no-memory"};
   return names;
 }
 
@@ -75,7 +77,7 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
     const auto& known = eval_method_names();
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw std::invalid_argument("--methods: unknown method '" + name +
-                                  "' (known: sfa, gt-act, random-act, no-history, heuristic)");
+                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory)");
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw std::invalid_argument("--methods: '" + name + "' given twice");
     out.push_back(name);
@@ -85,7 +87,8 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
 }
 
 EvalSummary run_eval_job(const EvalJob& job) {
-  const std::vector<std::string> methods = job.methods.empty() ? eval_method_names() : job.methods;
+  static const std::vector<std::string> default_methods = {"sfa", "gt-act", "random-act", "no-history", "heuristic"};
+  const std::vector<std::string> methods = job.methods.empty() ? default_methods : job.methods;
   // Unseen instances of the training categories: the test seed range, disjoint from training and validation.
   const std::vector<datagen::EpisodeSource> sources =
       datagen::plan_episode_sources(job.objects, job.count, job.seed, "test");

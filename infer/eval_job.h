@@ -18,7 +18,7 @@
 namespace sfa::infer {
 
 // The methods of docs/eval.md, in report order.
-const std::vector<std::string>& eval_method_names();  // sfa, gt-act, random-act, no-history, heuristic
+const std::vector<std::string>& eval_method_names();  // sfa, gt-act, random-act, no-history, heuristic, no-memory
 // Splits "a,b" into method names; throws std::invalid_argument naming an unknown one or a repeat.
 std::vector<std::string> parse_eval_methods(const std::string& list);
 

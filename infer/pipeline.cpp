@@ -36,6 +36,8 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
   history_ = step.history;
   frame_ = frame;
   if (step.has_joint && step.part_label >= 2) estimates_[step.part_label].push_back(step.joint);
+  if (have_last_action_ && !step.moved) failed_.push_back({last_action_.push_point, last_action_.push_direction});
+  have_last_action_ = false;
   return step;
 }
 
@@ -52,7 +54,9 @@ PerceptionStep Pipeline::observe_cloud(const RecordedCloud& cloud, const char* w
 
 Action Pipeline::next_action() {
   if (!started()) throw std::logic_error("Pipeline::next_action: observe() the object first");
-  return learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_);
+  last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_);
+  have_last_action_ = true;
+  return last_action_;
 }
 
 std::vector<int32_t> Pipeline::history_labels() const {

@@ -52,8 +52,10 @@ class Pipeline {
                                const std::vector<datagen::Camera>& cameras);
   PerceptionStep observe_cloud(const RecordedCloud& cloud, const char* what = "point cloud");
 
-  // The learned action for the current observation and history (throws before the first observe()).
+  // The learned action for the current observation and history (throws before the first observe()). When the
+  // next observe() sees no motion, this action's push goes into the push memory (LearnedPolicyConfig).
   Action next_action();
+  const std::vector<FailedPush>& failed_pushes() const { return failed_; }
 
   const Frame& frame() const { return frame_; }
   const Tensor& history() const { return history_; }           // H_t [7, v, v, v]
@@ -75,6 +77,9 @@ class Pipeline {
   Frame frame_;
   Tensor history_;
   std::map<int, std::vector<StepJoint>> estimates_;
+  bool have_last_action_ = false;  // next_action() since the last observe()
+  Action last_action_;
+  std::vector<FailedPush> failed_;
 };
 
 }  // namespace sfa::infer

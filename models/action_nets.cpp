@@ -1,5 +1,6 @@
 #include "models/action_nets.h"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -42,9 +43,37 @@ Tensor HoldNet::forward(const PointBatch& b) const {
 
 Tensor HoldNet::forward(const PointInput& cloud) const { return forward(batch_points({cloud})); }
 
+int64_t push_output_channels(PushHead head) { return head == PushHead::Flow ? 3 : 4; }
+
 PushNet::PushNet(const ModelConfig& config, nn::Rng& rng) : Net(config, NetKind::Push) {
   backbone = register_module("backbone", std::make_shared<nn::PointTransformerSeg>(
-                                             point_transformer_config(config, kPushInputChannels, 3), rng));
+                                             point_transformer_config(config, kPushInputChannels,
+                                                                      push_output_channels(config.push_head)),
+                                             rng));
+}
+
+PushOutput split_push_output(const Tensor& output, PushHead head) {
+  const int64_t c = push_output_channels(head);
+  if (output.dim() != 2 || output.size(1) != c)
+    throw std::invalid_argument("push output: expected [N, " + std::to_string(c) + "] for head " +
+                                push_head_name(head) + ", got " + output.str());
+  if (head == PushHead::Flow) return {Tensor(), output};
+  return {narrow(output, 1, 0, 1), narrow(output, 1, 1, 3)};
+}
+
+std::vector<double> push_scores(const Tensor& output, PushHead head) {
+  const int64_t c = push_output_channels(head);
+  if (output.dim() != 2 || output.size(1) != c)
+    throw std::invalid_argument("push output: expected [N, " + std::to_string(c) + "] for head " +
+                                push_head_name(head) + ", got " + output.str());
+  const float* o = output.data<float>();
+  std::vector<double> s(static_cast<size_t>(output.size(0)));
+  for (size_t i = 0; i < s.size(); ++i) {
+    const float* f = o + c * i + (c - 3);
+    const double m = std::sqrt(double(f[0]) * f[0] + double(f[1]) * f[1] + double(f[2]) * f[2]);
+    s[i] = head == PushHead::Flow ? m : m / (1.0 + std::exp(-static_cast<double>(o[c * i])));
+  }
+  return s;
 }
 
 Tensor PushNet::forward(const PointBatch& b) const {

@@ -78,8 +78,15 @@ UNetBackboneConfig parse_unet(core::YamlSection s) {
 }
 
 // The backbone section of one net (`prefix` is its dotted path, for messages); keys of the other backbone are
-// unknown keys.
+// unknown keys. The push net also takes `head`.
 void parse_backbone(core::YamlSection& s, ModelConfig& c) {
+  if (c.kind == NetKind::Push) {
+    std::string head = push_head_name(c.push_head);
+    s.get("head", head);
+    if (head == "flow") c.push_head = PushHead::Flow;
+    else if (head == "score_flow") c.push_head = PushHead::ScoreFlow;
+    else s.fail("head", "expected one of flow, score_flow, got '" + head + "'");
+  }
   if (c.uses_point_backbone()) {
     s.require("point_transformer");
     c.point = parse_point(s.child("point_transformer"));
@@ -102,6 +109,8 @@ void emit_list(YAML::Emitter& out, const std::vector<int64_t>& v) {
 }
 
 }  // namespace
+
+const char* push_head_name(PushHead head) { return head == PushHead::Flow ? "flow" : "score_flow"; }
 
 void ModelConfig::validate(const std::string& source) const {
   auto bad = [&](const std::string& key, const std::string& what) {
@@ -161,6 +170,9 @@ std::string ModelConfig::to_yaml() const {
       << grid.min[2] << YAML::EndSeq;
   out << YAML::Key << "extent" << YAML::Value << grid.extent;
   out << YAML::EndMap;
+  // Written only when not the paper's, so the configs of earlier checkpoints read back unchanged.
+  if (kind == NetKind::Push && push_head != PushHead::Flow)
+    out << YAML::Key << "head" << YAML::Value << push_head_name(push_head);
   if (uses_point_backbone()) {
     out << YAML::Key << "point_transformer" << YAML::Value << YAML::BeginMap;
     out << YAML::Key << "planes" << YAML::Value;
@@ -188,7 +200,7 @@ std::string ModelConfig::to_yaml() const {
 }
 
 bool ModelConfig::operator==(const ModelConfig& o) const {
-  if (kind != o.kind || !(grid == o.grid)) return false;
+  if (kind != o.kind || !(grid == o.grid) || push_head != o.push_head) return false;
   return uses_point_backbone() ? point == o.point : unet == o.unet;
 }
 

@@ -69,11 +69,17 @@ struct UNetBackboneConfig {
   }
 };
 
+// What the push net outputs per point (models/action_nets.h): `flow` (the paper) = a 3D flow whose magnitude is
+// the push score; `score_flow` (this project's deviation, train/README.md) = a movability logit + the flow.
+enum class PushHead { Flow, ScoreFlow };
+const char* push_head_name(PushHead head);  // "flow", "score_flow"
+
 struct ModelConfig {
   NetKind kind = NetKind::Hold;
   VoxelGrid grid;
   PointBackboneConfig point;  // used by hold / push
   UNetBackboneConfig unet;    // used by aggregation / joint
+  PushHead push_head = PushHead::Flow;  // push only (YAML key `head` of the push net)
 
   bool uses_point_backbone() const { return kind == NetKind::Hold || kind == NetKind::Push; }
   // Throws std::runtime_error "<source>: key '<key>': <what>" on an inconsistent value.

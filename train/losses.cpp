@@ -26,6 +26,16 @@ Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& mo
   return (all + on_moving * (moving_weight - 1.0)) * (1.0 / weight);
 }
 
+Tensor push_direction_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving) {
+  const float* m = moving.data<float>();
+  bool any = false;
+  for (int64_t i = 0; i < moving.numel() && !any; ++i) any = m[i] != 0;
+  if (!any) return Tensor::scalar(0.0);
+  return nn::cosine_loss(flow, flow_target, 1, reshape(moving, {-1}));
+}
+
+Tensor movable_loss(const Tensor& logit, const Tensor& moving) { return nn::bce_with_logits(logit, moving); }
+
 Tensor signed_push_target(const Tensor& flow, const Tensor& flow_target, const Tensor& reversible) {
   const int64_t N = flow_target.size(0);
   if (flow.size(0) != N || reversible.numel() != N)

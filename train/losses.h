@@ -19,6 +19,10 @@ namespace sfa::train {
 Tensor hold_loss(const Tensor& logits, const Tensor& hold_target, double pos_weight);  // [N], [N]
 // flow, flow_target [N, 3]; moving [N, 1] (1 = the target moves there).
 Tensor push_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving, double moving_weight);
+// 1 - cos(flow, flow_target) averaged over the rows where moving [N, 1] is 1 (0 when there are none).
+Tensor push_direction_loss(const Tensor& flow, const Tensor& flow_target, const Tensor& moving);
+// Head score_flow's movability logit [N, 1] vs moving [N, 1] (1 = the target moves there): BCE with logits.
+Tensor movable_loss(const Tensor& logit, const Tensor& moving);
 // flow_target with its sign turned on the rows where `reversible` [N] is 1 and the prediction points away from it
 // (f . g < 0, i.e. |f + g| < |f - g|): the MSE against the result is min over ±g there. A constant (no gradient).
 Tensor signed_push_target(const Tensor& flow, const Tensor& flow_target, const Tensor& reversible);

@@ -20,16 +20,18 @@ double topk_hold_precision(const float* scores, const float* labels, int64_t n, 
   return static_cast<double>(hits) / static_cast<double>(k);
 }
 
-PushOutcome best_push(const float* flow, const float* gt, int64_t n, double still, const float* reversible) {
+PushOutcome best_push(const float* flow, const float* gt, int64_t n, double still, const float* reversible,
+                      const double* scores) {
   PushOutcome out;
   int64_t best = -1;
-  double best_mag = -1;
+  double best_score = -1;
   for (int64_t i = 0; i < n; ++i) {
-    const double m = std::hypot(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]);
-    if (m > best_mag) best_mag = m, best = i;
+    const double m = scores ? scores[i] : std::hypot(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]);
+    if (m > best_score) best_score = m, best = i;
   }
   if (best < 0) return out;
   const float* f = flow + 3 * best;
+  const double best_mag = std::hypot(f[0], f[1], f[2]);
   const float* g = gt + 3 * best;
   const double gm = std::hypot(g[0], g[1], g[2]);
   if (gm < still || best_mag <= 0) return out;

@@ -39,8 +39,9 @@ struct PushOutcome {
 // flow [n, 3] predicted / ground truth; a ground-truth flow below `still` counts as no motion. Where
 // `reversible` [n] (optional) is non-zero at the chosen point, either sign of the ground truth is right: the
 // angle is min(a, 180 - a).
+// `scores` [n] (optional) picks the push point instead of |flow| (models::push_scores).
 PushOutcome best_push(const float* flow, const float* flow_gt, int64_t n, double still,
-                      const float* reversible = nullptr);
+                      const float* reversible = nullptr, const double* scores = nullptr);
 
 // IoU per label 1..6 that the ground truth holds (absent labels are not in the map).
 std::map<int, double> part_ious(const int64_t* predicted, const int64_t* truth, int64_t voxels);

@@ -39,7 +39,9 @@ class ActionTask : public TrainTask {
     group_.add("push", push_);
     grid_ = c.models.hold.grid;
   }
-  std::vector<std::string> loss_names() const override { return {"loss", "hold_bce", "push_mse"}; }
+  std::vector<std::string> loss_names() const override {
+    return {"loss", "hold_bce", "push_mse", "push_bce", "push_cos"};
+  }
   std::vector<std::string> metric_names() const override {
     return {"hold_topk_precision", "push_angle_deg",       "push_on_moving",      "push_angle_all_deg",
             "push_on_undiscovered", "push_angle_canonical_deg", "push_on_movable"};
@@ -47,20 +49,29 @@ class ActionTask : public TrainTask {
   std::vector<Tensor> losses(const Batch& batch) override {
     const ActionBatch& b = as<ActionBatch>(batch, "action");
     last_hold_ = hold_->forward(b.hold_input);
-    last_flow_ = push_->forward(b.push_input);
+    last_output_ = push_->forward(b.push_input);
+    const models::PushOutput out = models::split_push_output(last_output_, head());
+    last_flow_ = out.flow;
     const Tensor h = hold_loss(last_hold_, b.hold_target, config_.action.hold_pos_weight);
     const Tensor target = config_.action.push_target == PushTarget::Canonical
                               ? signed_push_target(last_flow_, b.flow_target, b.target_reversible)
                               : b.flow_target;
     const Tensor p = push_loss(last_flow_, target, b.moving_target, config_.action.push_moving_weight);
-    return {h + p * config_.action.push_loss_weight, h, p};
+    // Head score_flow: the movability logit learns "the target moves here" by BCE (train/README.md).
+    const Tensor s = out.logit.defined() ? movable_loss(out.logit, b.moving_target) : Tensor::scalar(0.0);
+    // The direction alone on the moving points: the MSE's optimum shrinks towards 0 where the net is unsure.
+    const double wd = config_.action.push_direction_weight;
+    const Tensor d = wd > 0 ? push_direction_loss(last_flow_, target, b.moving_target) : Tensor::scalar(0.0);
+    return {h + (p + s + d * wd) * config_.action.push_loss_weight, h, p, s, d};
   }
   void evaluate(const Batch& batch, MetricTable& table) override {
     const ActionBatch& b = as<ActionBatch>(batch, "action");
     const std::vector<Tensor> l = losses(batch);
     add_per_sample(table, loss_names(), l, b.samples);
     const float* scores = last_hold_.data<float>();
-    const float* flow = last_flow_.data<float>();
+    const Tensor flow_values = last_flow_.clone();  // contiguous [N, 3] (the flow is a column range of [N, 4])
+    const float* flow = flow_values.data<float>();
+    const std::vector<double> push_score = models::push_scores(last_output_, head());
     const float* labels = b.hold_target.data<float>();
     const float* gt = b.flow_move.data<float>();
     const float* gt_all = b.flow_all.data<float>();
@@ -71,21 +82,20 @@ class ActionTask : public TrainTask {
       const int64_t n = end - begin;
       table.add("hold_topk_precision",
                 topk_hold_precision(scores + begin, labels + begin, n, config_.action.top_k));
-      // "Moves" = the hold label is 0, the dataset's own |flow| >= epsilon test.
-      double still = INFINITY;
-      for (int64_t i = begin; i < end; ++i)
-        if (labels[i] < 0.5f)
-          still = std::min(still, static_cast<double>(std::hypot(gt[3 * i], gt[3 * i + 1], gt[3 * i + 2])));
-      const PushOutcome o = best_push(flow + 3 * begin, gt + 3 * begin, n, std::isfinite(still) ? still : 1e30);
+      // "Moves" = the dataset's own |flow| >= hold_epsilon test (the hold labels of flow_all / canonical also
+      // exclude other undiscovered parts, so they are no longer "the move leaves it still").
+      const double* ps = push_score.data() + begin;
+      const PushOutcome o = best_push(flow + 3 * begin, gt + 3 * begin, n, b.hold_epsilon, nullptr, ps);
       table.add("push_angle_deg", o.angle_deg);
       table.add("push_on_moving", o.on_moving_point ? 1.0 : 0.0);
       // Against flow_all: a push on any undiscovered part is a good one (SPEC §6), whichever part the move chose.
-      const PushOutcome a = best_push(flow + 3 * begin, gt_all + 3 * begin, n, b.hold_epsilon);
+      const PushOutcome a = best_push(flow + 3 * begin, gt_all + 3 * begin, n, b.hold_epsilon, nullptr, ps);
       table.add("push_angle_all_deg", a.angle_deg);
       table.add("push_on_undiscovered", a.on_moving_point ? 1.0 : 0.0);
       // Against the canonical target: the push direction that moves an undiscovered part at its state (either
       // sign where it can move both ways), whatever the recorded move did.
-      const PushOutcome c = best_push(flow + 3 * begin, canonical + 3 * begin, n, b.hold_epsilon, reversible + begin);
+      const PushOutcome c =
+          best_push(flow + 3 * begin, canonical + 3 * begin, n, b.hold_epsilon, reversible + begin, ps);
       table.add("push_angle_canonical_deg", c.angle_deg);
       table.add("push_on_movable", c.on_moving_point ? 1.0 : 0.0);
       begin = end;
@@ -96,7 +106,8 @@ class ActionTask : public TrainTask {
   const TrainConfig& config_;
   std::shared_ptr<models::HoldNet> hold_;
   std::shared_ptr<models::PushNet> push_;
-  Tensor last_hold_, last_flow_;
+  models::PushHead head() const { return config_.models.push.push_head; }
+  Tensor last_hold_, last_output_, last_flow_;
 };
 
 class AggregationTask : public TrainTask {

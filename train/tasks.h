@@ -1,6 +1,7 @@
 // The three trainers' task-specific parts behind one interface: which nets, the loss of a batch, validation
 // metrics, and the inference checkpoints to write. The generic loop (train/trainer.h) does the rest.
-//  * action: HoldNet and PushNet trained together, loss = hold BCE + push_loss_weight * push MSE;
+//  * action: HoldNet and PushNet trained together, loss = hold BCE + push_loss_weight * (push MSE + the movability
+//    BCE of head score_flow);
 //  * aggregation: AggregationNet, weighted voxel cross entropy;
 //  * joint: JointNet, type BCE + axis cosine + pivot-distance MSE on the moved part.
 #pragma once

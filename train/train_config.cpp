@@ -137,6 +137,8 @@ TrainConfig parse_train_config(const std::string& text, const std::string& sourc
     else o.fail("push_target", "must be move, flow_all or canonical, got '" + target + "'");
     o.get("push_moving_weight", c.action.push_moving_weight);
     positive(o, "push_moving_weight", c.action.push_moving_weight);
+    o.get("push_direction_weight", c.action.push_direction_weight);
+    non_negative(o, "push_direction_weight", c.action.push_direction_weight);
     o.get("top_k", c.action.top_k);
     if (c.action.top_k < 1) o.fail("top_k", "must be >= 1");
     o.finish();

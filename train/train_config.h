@@ -48,6 +48,7 @@ struct ActionLossConfig {
   double push_loss_weight = 1.0;  // total = hold BCE + push_loss_weight * push MSE
   PushTarget push_target = PushTarget::Move;
   double push_moving_weight = 1.0;  // MSE weight of the target's moving points (1 = the paper's plain MSE)
+  double push_direction_weight = 0.0;  // + this * cosine loss of the flow on the target's moving points (0 = off)
   int64_t top_k = 100;            // metric: precision of the top-k hold scores (SPEC §4's k)
 };
 

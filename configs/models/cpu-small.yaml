@@ -12,6 +12,7 @@ hold:
     nsample: [8, 16, 16, 16]
     share_planes: 8
 push:
+  head: score_flow            # flow (paper: |flow| is the push score) | score_flow (+ a movability logit; train/README.md)
   point_transformer: *point_transformer
 aggregation:
   unet:

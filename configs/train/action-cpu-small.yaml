@@ -25,4 +25,5 @@ action:
   push_loss_weight: 1.0           # loss = hold BCE + w * push MSE
   push_target: canonical          # move (paper: the move's flow) | flow_all | canonical (train/README.md)
   push_moving_weight: 4.0         # MSE weight of the target's moving points (1 = the paper's plain MSE)
+  push_direction_weight: 1.0      # + cosine loss of the flow on moving points (0 = off, the paper; train/README.md)
   top_k: 100                      # hold metric: precision of the top-k scores

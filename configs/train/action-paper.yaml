@@ -26,6 +26,6 @@ augment:
 action:
   hold_pos_weight: 1.0            # BCE pos_weight of the no-flow (hold) labels
   push_loss_weight: 1.0           # loss = hold BCE + w * push MSE
-  push_target: move               # the paper: the move's flow (cpu-small uses flow_all, train/README.md)
+  push_target: move               # the paper: the move's flow (cpu-small uses canonical, train/README.md)
   push_moving_weight: 1.0         # plain MSE, as the paper
   top_k: 100                      # hold metric: precision of the top-k scores

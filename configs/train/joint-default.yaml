@@ -3,7 +3,7 @@
 task: joint
 model: ../models/cpu-small.yaml   # model preset, relative to this file; a v = 96 dataset is read at v = 48
 seed: 0
-epochs: 6
+epochs: 4
 batch_size: 2
 max_train_samples: 0
 max_val_samples: 200

@@ -79,6 +79,7 @@ TEST(ModelConfig, CpuSmallPresetValues) {
   EXPECT_EQ(p.hold.point.planes, (std::vector<int64_t>{16, 32, 64, 128}));
   EXPECT_EQ(p.hold.point.strides, (std::vector<int64_t>{1, 4, 4, 4}));
   EXPECT_EQ(p.push.point, p.hold.point);  // the YAML anchor shares the backbone
+  EXPECT_EQ(p.push.push_head, PushHead::ScoreFlow);
   EXPECT_EQ(p.aggregation.unet.widths, (std::vector<int64_t>{16, 32, 64}));
   EXPECT_EQ(p.aggregation.unet.norm, Norm::Batch);
   EXPECT_EQ(p.aggregation.unet.backend, Backend::Sparse);
@@ -98,6 +99,7 @@ TEST(ModelConfig, PaperPresetHasTheReferenceWidths) {
   EXPECT_EQ(p.hold.point.nsample, (std::vector<int64_t>{8, 16, 16, 16, 16}));
   EXPECT_EQ(p.hold.point.share_planes, 8);
   EXPECT_EQ(p.push.point, p.hold.point);
+  EXPECT_EQ(p.push.push_head, PushHead::Flow);  // the paper's
   EXPECT_EQ(p.aggregation.unet.widths, (std::vector<int64_t>{32, 64, 128, 256}));
   EXPECT_EQ(p.joint.unet.widths, p.aggregation.unet.widths);
   EXPECT_EQ(p.aggregation.unet.backend, Backend::Sparse);
@@ -124,6 +126,16 @@ TEST(ModelConfig, SingleNetYamlRoundTrip) {
     EXPECT_EQ(back.grid.extent, 3.1f);
     EXPECT_EQ(back.to_yaml(), text);
   }
+  // The push head: written only when not the paper's flow; parsed back; only the push net takes the key.
+  EXPECT_EQ(p.push.to_yaml().find("head"), std::string::npos);
+  ModelConfig scored = p.push;
+  scored.push_head = PushHead::ScoreFlow;
+  const std::string text = scored.to_yaml();
+  EXPECT_NE(text.find("head: score_flow"), std::string::npos);
+  EXPECT_TRUE(parse_model_config(text, "roundtrip") == scored);
+  EXPECT_FALSE(parse_model_config(text, "roundtrip") == p.push);
+  EXPECT_THROW(parse_model_config(replace(text, "score_flow", "magnitude"), "bad"), std::runtime_error);
+  EXPECT_THROW(parse_model_config(replace(text, "net: push", "net: hold"), "bad"), std::runtime_error);
   // Only the backbone of the net's kind is written.
   EXPECT_EQ(p.hold.to_yaml().find("unet"), std::string::npos);
   EXPECT_NE(p.joint.to_yaml().find("net: joint"), std::string::npos);

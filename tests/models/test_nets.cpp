@@ -244,6 +244,15 @@ TEST(Nets, OutputShapes) {
   EXPECT_EQ(hold.forward(make_hold_input(clouds[1].points, clouds[1].history)).shape(), (Shape{200}));
   PushNet push(test_config(NetKind::Push), rng);
   EXPECT_EQ(push.forward(push_batch(clouds)).shape(), (Shape{456, 3}));
+  ModelConfig scored = test_config(NetKind::Push);
+  scored.push_head = PushHead::ScoreFlow;
+  PushNet push4(scored, rng);
+  const Tensor out4 = push4.forward(push_batch(clouds));
+  ASSERT_EQ(out4.shape(), (Shape{456, 4}));
+  const PushOutput parts = split_push_output(out4, PushHead::ScoreFlow);
+  EXPECT_EQ(parts.logit.shape(), (Shape{456, 1}));
+  EXPECT_FLOAT_EQ(parts.flow.at({7, 2}), out4.at({7, 3}));
+  EXPECT_THROW(split_push_output(out4, PushHead::Flow), std::invalid_argument);
 
   AggregationNet agg(test_config(NetKind::Aggregation), rng);
   EXPECT_EQ(agg.forward(random_voxels(3, 2, 21)).shape(), (Shape{2, 7, kV, kV, kV}));
@@ -266,6 +275,19 @@ TEST(Nets, OutputShapes) {
             "HoldNet: expected 16 input channels (xyz + 13 features), got 17");
   EXPECT_EQ(error_of([&] { HoldNet bad(test_config(NetKind::Joint), rng); }),
             "cannot build a hold net from a joint config");
+}
+
+TEST(Nets, PushScoresAreTheFlowNormOrItTimesTheMovability) {
+  // Row 0: logit 0 (sigmoid 1/2), flow (3, 4, 0); row 1: logit ln 3 (sigmoid 3/4), flow (0, 0, 2).
+  const Tensor four = Tensor::from_vector<float>({0, 3, 4, 0, static_cast<float>(std::log(3.0)), 0, 0, 2}, {2, 4});
+  const std::vector<double> s = push_scores(four, PushHead::ScoreFlow);
+  ASSERT_EQ(s.size(), 2u);
+  EXPECT_NEAR(s[0], 2.5, 1e-6);
+  EXPECT_NEAR(s[1], 1.5, 1e-6);
+  const std::vector<double> m = push_scores(Tensor::from_vector<float>({3, 4, 0, 0, 0, 2}, {2, 3}), PushHead::Flow);
+  EXPECT_NEAR(m[0], 5.0, 1e-6);
+  EXPECT_NEAR(m[1], 2.0, 1e-6);
+  EXPECT_THROW(push_scores(four, PushHead::Flow), std::invalid_argument);
 }
 
 TEST(Nets, UnitVectorsOfZeroStayFinite) {
@@ -431,9 +453,12 @@ TEST(Nets, PresetNetsBuildWithTheExpectedSizes) {
     nn::Rng rng(0);
     const auto hold = build_model(p.hold, rng), push = build_model(p.push, rng);
     const auto agg = build_model(p.aggregation, rng), joint = build_model(p.joint, rng);
-    // Push differs from hold by one input column of the first Linear (planes[0] weights) and two more head
-    // outputs (2 * planes[0] weights + 2 biases).
-    EXPECT_EQ(push->parameter_count() - hold->parameter_count(), 3 * p.hold.point.planes[0] + 2) << preset;
+    // Push differs from hold by one input column of the first Linear (planes[0] weights) and 2 more head outputs
+    // (2 * planes[0] weights + 2 biases), 3 more with head score_flow (the movability logit).
+    const int64_t extra_outputs = push_output_channels(p.push.push_head) - 1;
+    EXPECT_EQ(push->parameter_count() - hold->parameter_count(),
+              (1 + extra_outputs) * p.hold.point.planes[0] + extra_outputs)
+        << preset;
     // Joint differs from aggregation by 7 fewer input channels of the first conv and 2 fewer head outputs.
     const int64_t w0 = p.aggregation.unet.widths[0];
     EXPECT_EQ(agg->parameter_count() - joint->parameter_count(), 7 * w0 * 27 + 2 * (w0 + 1)) << preset;

@@ -60,6 +60,16 @@ TEST(TrainLosses, SignedPushTargetTakesTheNearerSignOnlyWhereReversible) {
   EXPECT_THROW(signed_push_target(flow, gt, Tensor::from_vector<float>({1, 1}, {2})), std::invalid_argument);
 }
 
+TEST(TrainLosses, PushDirectionLossCountsOnlyMovingRows) {
+  // Row 0 moving, at 90 degrees (1 - cos = 1); row 1 moving, same direction (0); row 2 still, opposite (ignored).
+  const Tensor flow = Tensor::from_vector<float>({1, 0, 0, 0, 2, 0, -1, 0, 0}, {3, 3});
+  const Tensor gt = Tensor::from_vector<float>({0, 1, 0, 0, 0.5f, 0, 1, 0, 0}, {3, 3});
+  const Tensor moving = Tensor::from_vector<float>({1, 1, 0}, {3, 1});
+  EXPECT_NEAR(push_direction_loss(flow, gt, moving).item(), 0.5, 1e-6);
+  const Tensor none = Tensor::from_vector<float>({0, 0, 0}, {3, 1});
+  EXPECT_EQ(push_direction_loss(flow, gt, none).item(), 0.0);
+}
+
 TEST(TrainLosses, AggregationClassWeights) {
   // Voxel 0: uniform logits, target 0 (weight 0.5): ln 7. Voxel 1: logit ln 6 on class 2, target 2: ln 2.
   std::vector<float> l(7 * 2, 0.0f);

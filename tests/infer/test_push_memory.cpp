@@ -1,0 +1,71 @@
+// The learned policy's push memory (infer/action_policy.h): a push that moved nothing is retried with the other
+// sign at the same place, then that place is skipped; without memory the same push comes back.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "infer/action_policy.h"
+#include "models/model_io.h"
+#include "nn/init.h"
+#include "tests/infer/tiny_weights.h"
+
+using namespace sfa;
+using namespace sfa::infer;
+
+namespace {
+
+struct Fixture {
+  std::shared_ptr<models::HoldNet> hold;
+  std::shared_ptr<models::PushNet> push;
+  Frame frame;
+  Tensor history;
+};
+
+Fixture make_fixture() {
+  const auto dir = std::filesystem::temp_directory_path() / ("sfa_test_push_memory_" + std::to_string(::getpid()));
+  infer::testing::write_tiny_weights(dir);
+  Fixture f;
+  f.hold = models::load_model_as<models::HoldNet>((dir / "hold.h5").string());
+  f.push = models::load_model_as<models::PushNet>((dir / "push.h5").string());
+  std::filesystem::remove_all(dir);
+  nn::Rng rng(11);
+  const int n = 300;
+  std::vector<float> p;
+  for (int i = 0; i < n; ++i) {
+    const float x = rng.uniform(-1, 1), y = rng.uniform(-1, 1), z = rng.uniform(-1, 1);
+    p.insert(p.end(), {x, y, z, 0, 0, 1, 0.5f, 0.5f, 0.5f});
+  }
+  f.frame.points = Tensor::from_vector(p, {n, 9});
+  f.history = Tensor::zeros({7, 48, 48, 48});
+  return f;
+}
+
+Action act(const Fixture& f, const LearnedPolicyConfig& c, const std::vector<FailedPush>& failed) {
+  nn::Rng rng(3);  // the same hold draw every time
+  return learned_action(*f.hold, *f.push, f.frame, f.history, c, rng, failed);
+}
+
+}  // namespace
+
+TEST(PushMemory, TheOtherSignThenAnotherPlace) {
+  const Fixture f = make_fixture();
+  LearnedPolicyConfig c;
+  const Action first = act(f, c, {});
+  ASSERT_GE(first.push_index, 0);
+  // The same push failed: same point, opposite direction.
+  const Action second = act(f, c, {{first.push_point, first.push_direction}});
+  EXPECT_EQ(second.push_index, first.push_index);
+  EXPECT_NEAR((second.push_direction + first.push_direction).norm(), 0.0, 1e-6);
+  // Both signs failed there: a point farther than memory_radius from it.
+  const Action third = act(f, c, {{first.push_point, first.push_direction}, {first.push_point, -first.push_direction}});
+  EXPECT_GT((third.push_point - first.push_point).norm(), c.memory_radius);
+  EXPECT_LE(third.push_score, first.push_score);
+  // The paper's memoryless policy repeats the failed push.
+  c.push_memory = false;
+  const Action again = act(f, c, {{first.push_point, first.push_direction}, {first.push_point, -first.push_direction}});
+  EXPECT_EQ(again.push_index, first.push_index);
+  EXPECT_NEAR((again.push_direction - first.push_direction).norm(), 0.0, 1e-6);
+}

@@ -17,7 +17,7 @@ struct DemoOptions {
   std::string category;  // empty = chosen by the seed among the unseen categories
   std::string object_dir;
   std::string weights;
-  uint64_t seed = 4;  // a Microwave: the object the README's picture shows
+  uint64_t seed = 1;  // a Kettle whose lid the shipped weights find (the README's picture; docs/results.md for the rest)
   int steps = 5;
   std::string out = "demo-out";
   bool quiet = false;

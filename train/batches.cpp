@@ -72,10 +72,7 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
   hold_in.push_back(models::make_hold_input(points, h));
   push_in.push_back(models::make_push_input(points, h, hold_point));
   for (size_t i = 0; i < n; ++i) {
-    // With flow_all / canonical a point on another undiscovered part is no hold either: holding it would pin a
-    // part the push target says to push (the hold net otherwise learns to hold doors it should open).
-    const bool still = s.hold[i] && (kind == PushTarget::Move || magnitude(target, i) < eps);
-    targets.hold.push_back(still ? 1.0f : 0.0f);
+    targets.hold.push_back(s.hold[i] ? 1.0f : 0.0f);
     targets.moving_target.push_back(magnitude(target, i) >= eps ? 1.0f : 0.0f);
     targets.target_reversible.push_back(kind == PushTarget::Canonical && s.push_reversible[i] ? 1.0f : 0.0f);
     targets.push_reversible.push_back(s.push_reversible[i] ? 1.0f : 0.0f);

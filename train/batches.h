@@ -3,7 +3,7 @@
 //    rotation-invariant so points may turn by any angle), the hold labels, and the push input with the hold point
 //    drawn uniformly among the ground-truth no-flow points (the point of least flow when none has zero flow; with
 //    push_target flow_all / canonical among the points that neither the move nor that target moves, when there
-//    are any, and the hold labels are those points too);
+//    are any);
 //  * aggregation: H_{t-1}^gt (one-hot, optionally mixed with noise) ⊕ V_{t-1} ⊕ V_t, target H_t^gt;
 //  * joint: V_{t-1} ⊕ V_t and the dense per-voxel targets of the move t-1 -> t (train/losses.h).
 // Sample i of a batch draws its augmentation from nn::Rng(core::combine_seed(seed, stream, epoch, position)),

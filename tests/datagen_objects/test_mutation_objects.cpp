@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -73,7 +74,9 @@ TEST(MutationObjects, UrdfMutationsLoadOrFailCleanly) {
   EXPECT_EQ(o.loaded + o.refused, 1200);
   EXPECT_GT(o.refused, 100);  // the mutations do hit the checks
   EXPECT_GT(o.loaded, 50);    // and many edits (comments, whitespace, names) are harmless
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  // A hang ends at ctest's per-test timeout; the time is printed, not asserted (it depends on the machine's load).
+  std::printf("%s: %.1f s\n", ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }
 
 TEST(MutationObjects, ObjMutationsLoadOrFailCleanly) {

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -100,7 +101,9 @@ TEST(CheckpointMutation, DamageIsAnErrorOrChangesNothing) {
   }
   EXPECT_EQ(refused + loaded, cases);
   EXPECT_GT(refused, cases / 2);
-  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 30.0);
+  // A hang ends at ctest's per-test timeout; the time is printed, not asserted (it depends on the machine's load).
+  std::printf("%s: %.1f s\n", ::testing::UnitTest::GetInstance()->current_test_info()->name(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   std::printf("checkpoint mutations: %d refused, %d loaded unchanged, of %d\n", refused, loaded, cases);
   fs::remove_all(dir);
 }

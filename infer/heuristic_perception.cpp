@@ -1,5 +1,6 @@
 #include "infer/heuristic_perception.h"
 
+#include <pcl/console/print.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -279,7 +280,11 @@ StepJoint joint_from_rigid_motion(const RigidMotion& motion, const Eigen::Vector
 }
 
 HeuristicPerception::HeuristicPerception(const models::VoxelGrid& grid, HeuristicConfig config)
-    : grid_(grid), config_(config) {}
+    : grid_(grid), config_(config) {
+  // PCL's ICP warns on stderr ("Not enough correspondences found") for every candidate start that does not
+  // overlap, which is the expected outcome of most starts here: keep PCL to its errors.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+}
 
 PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   const Grid grid(grid_);

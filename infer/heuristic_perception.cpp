@@ -281,9 +281,10 @@ StepJoint joint_from_rigid_motion(const RigidMotion& motion, const Eigen::Vector
 
 HeuristicPerception::HeuristicPerception(const models::VoxelGrid& grid, HeuristicConfig config)
     : grid_(grid), config_(config) {
-  // PCL's ICP warns on stderr ("Not enough correspondences found") for every candidate start that does not
-  // overlap, which is the expected outcome of most starts here: keep PCL to its errors.
-  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
+  // PCL's ICP reports "Not enough correspondences found" on stderr (at error level) for a candidate start that
+  // does not overlap, the expected outcome of some starts here; every registration's result is judged by its
+  // inlier fraction below, so PCL's console messages are off.
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
 }
 
 PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {

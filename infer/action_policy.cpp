@@ -59,7 +59,7 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
   const models::PushHead head = push.config().push_head;
   const Tensor output = push.forward(models::make_push_input(frame.points, at_points, h));
   const std::vector<double> scores = models::push_scores(output, head);
-  const std::vector<float> flow = models::split_push_output(output, head).flow.clone().to_vector<float>();
+  const std::vector<float> flow = models::split_push_output(output, head).flow.to_vector<float>();
   auto flow_at = [&](int64_t i) { return Eigen::Vector3f(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]); };
   // Push memory: near earlier failed pushes, +1 = push as predicted, -1 = the other sign (only the predicted
   // sign failed there), 0 = skip (both signs failed there).

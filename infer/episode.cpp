@@ -65,12 +65,11 @@ bool oracle_action(const datagen::ArticulatedObject& obj, const std::vector<int>
       }
     }
     if (best < 0 || best_lever < 0.05) continue;
-    const double sign = (joint.upper - q[j]) >= (q[j] - joint.lower) ? 1.0 : -1.0;
-    Eigen::Vector3d dir = wa.axis;
-    if (joint.type == datagen::JointType::Revolute) dir = wa.axis.cross(point(best).cast<double>() - wa.pivot);
+    // The push net's canonical target at that point (towards the farther limit): the same rule as the dataset's.
+    const datagen::PushMove move = datagen::push_flow_move(joint, wa, q[j], 0.0);
     out.push_index = best;
     out.push_point = point(best);
-    out.push_direction = (sign * dir.normalized()).cast<float>();
+    out.push_direction = move.flow_at(point(best).cast<double>()).normalized().cast<float>();
     out.hold_index = base_points.empty() ? -1 : base_points[rng.randint(base_points.size())];
     out.hold_point = out.hold_index >= 0 ? point(out.hold_index) : out.push_point;
     return true;

@@ -19,7 +19,8 @@ void add_eval_command(CLI::App& app) {
       "iou_steps.png");
   auto job = std::make_shared<infer::EvalJob>();
   auto weights = std::make_shared<std::string>();
-  auto methods = std::make_shared<std::string>("sfa,gt-act,random-act,no-history,heuristic");
+  auto methods = std::make_shared<std::string>();
+  for (const std::string& m : infer::eval_default_methods()) *methods += (methods->empty() ? "" : ",") + m;
   cmd->add_option("--objects", job->objects,
                   "procedural:unseen (the 7 held-out categories) | procedural:train (new instances of the 10 "
                   "training categories) | procedural:all | DIR (PartNet-Mobility-layout folders)")

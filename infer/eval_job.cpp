@@ -69,6 +69,16 @@ const std::vector<std::string>& eval_method_names() {
   return names;
 }
 
+const std::vector<std::string>& eval_default_methods() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const std::string& m : eval_method_names())
+      if (m != "no-memory") v.push_back(m);  // an ablation of sfa's own policy, asked for by name
+    return v;
+  }();
+  return names;
+}
+
 std::vector<std::string> parse_eval_methods(const std::string& list) {
   std::vector<std::string> out;
   std::stringstream in(list);
@@ -87,8 +97,7 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
 }
 
 EvalSummary run_eval_job(const EvalJob& job) {
-  static const std::vector<std::string> default_methods = {"sfa", "gt-act", "random-act", "no-history", "heuristic"};
-  const std::vector<std::string> methods = job.methods.empty() ? default_methods : job.methods;
+  const std::vector<std::string> methods = job.methods.empty() ? eval_default_methods() : job.methods;
   // Unseen instances of the training categories: the test seed range, disjoint from training and validation.
   const std::vector<datagen::EpisodeSource> sources =
       datagen::plan_episode_sources(job.objects, job.count, job.seed, "test");

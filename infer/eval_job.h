@@ -19,6 +19,7 @@ namespace sfa::infer {
 
 // The methods of docs/eval.md, in report order.
 const std::vector<std::string>& eval_method_names();  // sfa, gt-act, random-act, no-history, heuristic, no-memory
+const std::vector<std::string>& eval_default_methods();  // all but no-memory (what an empty --methods runs)
 // Splits "a,b" into method names; throws std::invalid_argument naming an unknown one or a repeat.
 std::vector<std::string> parse_eval_methods(const std::string& list);
 

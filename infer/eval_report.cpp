@@ -277,7 +277,7 @@ void write_report(const std::filesystem::path& dir, const std::vector<EpisodeSco
   std::vector<std::vector<double>> curves;
   for (const std::string& method : context.methods) curves.push_back(iou_curve(scores, method));
   const std::filesystem::path png = dir / "iou_steps.png", tmp = dir / "iou_steps.tmp.png";
-  core::write_png(tmp, plot_iou_curves(curves));
+  core::write_png(tmp, plot_iou_curves(curves, 640, 400, context.methods));
   std::filesystem::rename(tmp, png);
 }
 

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "core/bitmap_font.h"
 
 namespace sfa::infer {
 
@@ -34,9 +37,11 @@ void draw_line(core::Image& img, double x0, double y0, double x1, double y1, con
 Eigen::Vector3f curve_colour(int k) { return kColours[k % kNumColours].rgb; }
 const char* curve_colour_name(int k) { return kColours[k % kNumColours].name; }
 
-core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int width, int height) {
+core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int width, int height,
+                            const std::vector<std::string>& names) {
   core::Image img(width, height, Eigen::Vector3f::Ones());
   const int left = 40, right = 20, top = 20, bottom = 40;
+  const core::Rgb8 ink{60, 60, 60};
   size_t steps = 1;
   for (const auto& c : curves) steps = std::max(steps, c.size());
   const double plot_w = width - left - right, plot_h = height - top - bottom;
@@ -47,6 +52,17 @@ core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int 
   for (size_t t = 1; t <= steps; ++t) draw_line(img, px(t), top, px(t), top + plot_h, grid, 0);
   draw_line(img, left, top + plot_h, left + plot_w, top + plot_h, axis, 0);
   draw_line(img, left, top, left, top + plot_h, axis, 0);
+  for (int g = 0; g <= 10; g += 2)
+    core::draw_text(img, 4, static_cast<int>(py(g / 10.0)) - 3, std::to_string(g * 10), ink, 1);
+  for (size_t t = 1; t <= steps; ++t)
+    core::draw_text(img, static_cast<int>(px(static_cast<double>(t))) - 9, top + static_cast<int>(plot_h) + 6,
+                    "t=" + std::to_string(t), ink, 1);
+  core::draw_text(img, left, 4, "part iou (%) after each step", ink, 1);
+  for (size_t k = 0; k < names.size() && k < curves.size(); ++k) {  // legend, bottom row
+    const int x = left + static_cast<int>(k) * 95, y = height - 14;
+    draw_line(img, x, y + 3, x + 14, y + 3, curve_colour(static_cast<int>(k)), 1);
+    core::draw_text(img, x + 18, y, names[k], ink, 1);
+  }
   for (size_t k = 0; k < curves.size(); ++k) {
     const Eigen::Vector3f c = curve_colour(static_cast<int>(k));
     bool have_prev = false;

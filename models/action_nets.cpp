@@ -45,6 +45,18 @@ Tensor HoldNet::forward(const PointInput& cloud) const { return forward(batch_po
 
 int64_t push_output_channels(PushHead head) { return head == PushHead::Flow ? 3 : 4; }
 
+namespace {
+
+int64_t check_push_output(const Tensor& output, PushHead head) {
+  const int64_t c = push_output_channels(head);
+  if (output.dim() != 2 || output.size(1) != c)
+    throw std::invalid_argument("push output: expected [N, " + std::to_string(c) + "] for head " +
+                                push_head_name(head) + ", got " + output.str());
+  return c;
+}
+
+}  // namespace
+
 PushNet::PushNet(const ModelConfig& config, nn::Rng& rng) : Net(config, NetKind::Push) {
   backbone = register_module("backbone", std::make_shared<nn::PointTransformerSeg>(
                                              point_transformer_config(config, kPushInputChannels,
@@ -53,19 +65,13 @@ PushNet::PushNet(const ModelConfig& config, nn::Rng& rng) : Net(config, NetKind:
 }
 
 PushOutput split_push_output(const Tensor& output, PushHead head) {
-  const int64_t c = push_output_channels(head);
-  if (output.dim() != 2 || output.size(1) != c)
-    throw std::invalid_argument("push output: expected [N, " + std::to_string(c) + "] for head " +
-                                push_head_name(head) + ", got " + output.str());
+  check_push_output(output, head);
   if (head == PushHead::Flow) return {Tensor(), output};
   return {narrow(output, 1, 0, 1), narrow(output, 1, 1, 3)};
 }
 
 std::vector<double> push_scores(const Tensor& output, PushHead head) {
-  const int64_t c = push_output_channels(head);
-  if (output.dim() != 2 || output.size(1) != c)
-    throw std::invalid_argument("push output: expected [N, " + std::to_string(c) + "] for head " +
-                                push_head_name(head) + ", got " + output.str());
+  const int64_t c = check_push_output(output, head);
   const float* o = output.data<float>();
   std::vector<double> s(static_cast<size_t>(output.size(0)));
   for (size_t i = 0; i < s.size(); ++i) {

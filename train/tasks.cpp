@@ -69,8 +69,7 @@ class ActionTask : public TrainTask {
     const std::vector<Tensor> l = losses(batch);
     add_per_sample(table, loss_names(), l, b.samples);
     const float* scores = last_hold_.data<float>();
-    const Tensor flow_values = last_flow_.clone();  // contiguous [N, 3] (the flow is a column range of [N, 4])
-    const float* flow = flow_values.data<float>();
+    const float* flow = last_flow_.data<float>();
     const std::vector<double> push_score = models::push_scores(last_output_, head());
     const float* labels = b.hold_target.data<float>();
     const float* gt = b.flow_move.data<float>();

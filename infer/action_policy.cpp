@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include "models/point_input.h"
 #include "tensor/autograd.h"
@@ -31,11 +33,25 @@ void check_frame(const Frame& f) {
                                 (f.points.defined() ? f.points.str() : std::string("none")));
 }
 
+// The surface normal of row i (channels 3..5).
+Eigen::Vector3f normal_of(const Frame& f, int i) {
+  const float* p = f.points.data<float>() + 9 * static_cast<int64_t>(i);
+  return {p[3], p[4], p[5]};
+}
+
 }  // namespace
+
+const char* push_direction_name(PushDirection d) { return d == PushDirection::Flow ? "flow" : "normal"; }
+
+PushDirection parse_push_direction(const std::string& name) {
+  if (name == "flow") return PushDirection::Flow;
+  if (name == "normal") return PushDirection::Normal;
+  throw std::invalid_argument("unknown push direction '" + name + "' (flow or normal)");
+}
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
-                      const std::vector<FailedPush>& failed) {
+                      const std::vector<FailedPush>& failed, int fixed_hold) {
   check_frame(frame);
   NoGrad no_grad;
   const models::VoxelGrid& grid = hold.config().grid;
@@ -43,17 +59,25 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
   Tensor at_points = models::sample_history(history, frame.points, grid);
   if (config.zero_history) at_points = Tensor::zeros(at_points.shape());
 
-  const std::vector<float> logits = hold.forward(models::make_hold_input(frame.points, at_points)).to_vector<float>();
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
-  // Highest scores first; equal scores by index, so the draw is reproducible.
-  std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                    [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
   Action a;
-  a.hold_index = order[rng.randint(k)];
+  if (fixed_hold >= 0) {
+    if (fixed_hold >= n)
+      throw std::out_of_range("action: hold row " + std::to_string(fixed_hold) + " of " + std::to_string(n) + " points");
+    a.hold_index = fixed_hold;
+    a.hold_score = std::numeric_limits<double>::quiet_NaN();  // not scored
+  } else {
+    const std::vector<float> logits =
+        hold.forward(models::make_hold_input(frame.points, at_points)).to_vector<float>();
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
+    // Highest scores first; equal scores by index, so the draw is reproducible.
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
+    a.hold_index = order[rng.randint(k)];
+    a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[a.hold_index])));
+  }
   a.hold_point = point_of(frame, a.hold_index);
-  a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[a.hold_index])));
 
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
@@ -86,7 +110,10 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     }
   a.push_point = point_of(frame, a.push_index);
   a.push_score = best;
-  const Eigen::Vector3f d = flow_at(a.push_index) * static_cast<float>(sign);
+  Eigen::Vector3f d = flow_at(a.push_index) * static_cast<float>(sign);
+  const Eigen::Vector3f normal = normal_of(frame, a.push_index);
+  if (config.push_direction == PushDirection::Normal && normal.norm() > 1e-6f)
+    d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
   return a;
 }

@@ -4,10 +4,12 @@
 //    with push memory (this project's deviation, docs/infer.md) a push that moved nothing is not repeated: near a
 //    failed push the other sign is tried, and once both failed there the region is skipped;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
+// `fixed_hold` >= 0: hold that row instead of drawing from the hold net (which then does not run).
 // The oracle (GT-Act) needs the simulator's ground truth and lives in the simulated driver (infer/episode.cpp).
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "infer/perception.h"
@@ -24,11 +26,21 @@ struct Action {
   double hold_score = 0, push_score = 0;  // sigmoid of the hold logit, flow magnitude (learned only)
 };
 
+// Where the push direction comes from once the push point is chosen:
+//  * Flow (the paper): the predicted flow's direction at the point;
+//  * Normal (this project's deviation, docs/infer.md): the surface normal at the point, with the sign that agrees
+//    with the predicted flow. A door's, lid's or drawer's front moves along its normal, so the push needs the net
+//    only for the side; measured in docs/results.md.
+enum class PushDirection { Flow, Normal };
+const char* push_direction_name(PushDirection d);
+PushDirection parse_push_direction(const std::string& name);  // "flow" | "normal"; throws otherwise
+
 struct LearnedPolicyConfig {
   int top_k = 100;            // paper: uniform among the 100 best hold scores
   bool zero_history = false;  // the NoHistory ablation: H_t at the points zeroed
   bool push_memory = true;    // remember pushes that moved nothing (false = the paper's memoryless policy)
   double memory_radius = 0.15;  // normalised units: a push point this close to a failed one is "the same place"
+  PushDirection push_direction = PushDirection::Flow;
 };
 
 // A push after which perception saw no motion.
@@ -39,7 +51,7 @@ struct FailedPush {
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
-                      const std::vector<FailedPush>& failed = {});
+                      const std::vector<FailedPush>& failed = {}, int fixed_hold = -1);
 Action random_action(const Frame& frame, nn::Rng& rng);
 
 }  // namespace sfa::infer

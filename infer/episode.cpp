@@ -77,6 +77,31 @@ bool oracle_action(const datagen::ArticulatedObject& obj, const std::vector<int>
   return false;
 }
 
+// The action against the ground truth before it runs (StepRecord's diagnosis fields). A part counts as movable
+// both ways when each side has room for a move the simulator calls "moved" (SimConfig thresholds).
+void diagnose_action(const datagen::ArticulatedObject& obj, const std::vector<int>& owner,
+                     const std::vector<char>& discovered, const std::vector<double>& q,
+                     const std::vector<Eigen::Isometry3d>& poses, const datagen::Observation& obs,
+                     const datagen::SimConfig& sim, const Action& a, StepRecord& rec) {
+  auto joint_at = [&](int i) { return i >= 0 && i < obs.num_points ? owner[obs.link[i]] : -1; };
+  rec.push_joint = joint_at(a.push_index);
+  rec.hold_joint = joint_at(a.hold_index);
+  const int j = rec.push_joint;
+  if (j < 0) return;
+  bool all_discovered = true;
+  for (int k : datagen::plannable_joints(obj)) all_discovered = all_discovered && discovered[k];
+  rec.push_on_target = !discovered[j] || all_discovered;
+  const datagen::Joint& joint = obj.joints[j];
+  const double room = joint.type == datagen::JointType::Revolute ? sim.moved_revolute : sim.moved_prismatic;
+  const datagen::PushMove move = datagen::push_flow_move(joint, datagen::joint_axis_world(obj, poses, j), q[j], room);
+  const Eigen::Vector3d f = move.flow_at(a.push_point.cast<double>());
+  const Eigen::Vector3d d = a.push_direction.cast<double>();
+  if (f.norm() < 1e-9 || d.norm() < 1e-9) return;  // on a revolute axis: no motion to compare with
+  double c = f.normalized().dot(d.normalized());
+  if (move.reversible) c = std::abs(c);
+  rec.push_direction_error_deg = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / M_PI;
+}
+
 TriangleMesh posed_part_mesh(const datagen::ArticulatedObject& obj, const std::vector<Eigen::Isometry3d>& poses,
                              const std::vector<int>& link_part, int part) {
   TriangleMesh m;
@@ -219,7 +244,17 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
     Action a;
     bool have_action = true;
     switch (opt.policy) {
-      case ActionPolicy::Learned: a = pipe.next_action(); break;
+      case ActionPolicy::Learned: {
+        int hold = -1;
+        if (opt.oracle_hold) {
+          std::vector<int> base;
+          for (int i = 0; i < obs.num_points; ++i)
+            if (owner[obs.link[i]] < 0) base.push_back(i);
+          if (!base.empty()) hold = base[rng.randint(base.size())];
+        }
+        a = pipe.next_action(hold);
+        break;
+      }
       case ActionPolicy::Random: a = random_action(pipe.frame(), rng); break;
       case ActionPolicy::Oracle:
         have_action = oracle_action(obj, owner, discovered, sim.joint_positions(), sim.link_poses(), obs, rng, a);
@@ -233,6 +268,7 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
     rec.hold_point = a.hold_point;
     rec.push_point = a.push_point;
     rec.push_direction = a.push_direction;
+    diagnose_action(obj, owner, discovered, sim.joint_positions(), sim.link_poses(), obs, opt.sim, a, rec);
 
     const Clock::time_point t1 = Clock::now();
     sim.release_holds();

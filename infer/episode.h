@@ -6,6 +6,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct StepRecord {
   std::vector<int> moved_joints;
   std::vector<double> moved_amounts;                // dq of each moved joint (rad or normalised units)
   bool optimal = false;                             // SPEC §6: moved a not-yet-discovered joint (or any, once all are)
+  // The action against the ground truth before it ran (a diagnosis of the policy, docs/eval.md "Action diagnosis"):
+  // the movable joint owning the push / hold point's link (-1: the base, or no point of P_t), whether the push
+  // point lay on a part worth moving (SPEC §6: not moved before, or any movable one once all have), and the angle between the push direction and that part's motion at
+  // the point (datagen::push_flow_move: towards the farther limit, either sign where both sides have room; NaN
+  // when the push point is not on a movable part).
+  int push_joint = -1, hold_joint = -1;
+  bool push_on_target = false;
+  double push_direction_error_deg = std::numeric_limits<double>::quiet_NaN();
   // Perception: did it see motion, which part label the step's joint estimate went to (-1: none).
   bool perceived_motion = false;
   int part_label = -1;
@@ -71,6 +80,9 @@ ActionPolicy parse_policy(const std::string& name);  // throws std::invalid_argu
 struct EpisodeOptions {
   int steps = 5;                          // T (paper: 5)
   ActionPolicy policy = ActionPolicy::Learned;
+  // Learned policy only: hold a uniformly drawn visible point of the base (the GT-Hold diagnostic, eval method
+  // `gt-hold`) and push with the learned net given that hold — separates the hold net's share of failed actions.
+  bool oracle_hold = false;
   bool random_initial_state = false;      // closed (rest state), or uniform inside the limits (seeded)
   PipelineConfig pipeline;                // policy / perception / observation / mesh settings
   datagen::CameraRigConfig cameras;       // the K RGB-D cameras, fixed for the episode (jitter seeded)

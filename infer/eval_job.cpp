@@ -45,6 +45,9 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
     o.pipeline.perception.zero_history = true;
   }
   if (method == "no-memory") o.pipeline.policy.push_memory = false;  // sfa with the paper's memoryless policy
+  if (method == "normal-push") o.pipeline.policy.push_direction = PushDirection::Normal;
+  if (method == "flow-push") o.pipeline.policy.push_direction = PushDirection::Flow;
+  if (method == "gt-hold") o.oracle_hold = true;  // a diagnostic: sfa's push with a GT base hold
   return o;
 }
 
@@ -65,7 +68,7 @@ std::string job_text(const EvalJob& job) {
 
 const std::vector<std::string>& eval_method_names() {
   static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
-                                                 "no-memory"};
+                                                 "no-memory", "normal-push", "flow-push", "gt-hold"};
   return names;
 }
 
@@ -73,7 +76,8 @@ const std::vector<std::string>& eval_default_methods() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
     for (const std::string& m : eval_method_names())
-      if (m != "no-memory") v.push_back(m);  // an ablation of sfa's own policy, asked for by name
+      if (m != "no-memory" && m != "normal-push" && m != "flow-push" && m != "gt-hold")
+        v.push_back(m);  // the variants of sfa's own policy are asked for by name
     return v;
   }();
   return names;
@@ -87,7 +91,7 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
     const auto& known = eval_method_names();
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw std::invalid_argument("--methods: unknown method '" + name +
-                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory)");
+                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory, normal-push, flow-push, gt-hold)");
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw std::invalid_argument("--methods: '" + name + "' given twice");
     out.push_back(name);

@@ -63,6 +63,12 @@ const std::vector<TableSpec>& table_specs() {
        [](const PartScore& p) { return finite_or_nan(p.truth_type == kRevolute, p.state_error); }},
       {"prismatic_state_error", "Prismatic joint state error (normalised unit)", "", false, 3, nullptr,
        [](const PartScore& p) { return finite_or_nan(p.truth_type == kPrismatic, p.state_error); }},
+      {"push_on_target", "Push on a part worth moving: undiscovered, any once all are (action diagnosis)", "%", true, 1,
+       [](const EpisodeScore& s) { return s.steps > 0 ? 100.0 * s.push_on_target_ratio : kNaN; }, nullptr},
+      {"hold_on_base", "Hold on the base (action diagnosis)", "%", true, 1,
+       [](const EpisodeScore& s) { return s.steps > 0 ? 100.0 * s.hold_on_base_ratio : kNaN; }, nullptr},
+      {"push_direction_error", "Push direction error on a movable part (action diagnosis)", "°", false, 1,
+       [](const EpisodeScore& s) { return s.push_direction_error_deg; }, nullptr},
       {"chamfer_distance", "Chamfer distance ×1000 (squared L2, 10k samples per mesh, both directions summed)", "",
        false, 2, nullptr, [](const PartScore& p) { return p.chamfer; }},
   };

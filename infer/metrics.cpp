@@ -83,6 +83,18 @@ EpisodeScore score_episode(const EpisodeResult& result, int chamfer_samples) {
   for (const GroundTruthPart& gt : result.truth_parts) score.movable_joints += gt.joint >= 0;
   for (bool o : optimal_actions(result.steps, score.movable_joints)) score.optimal_steps += o;
   score.optimal_action_ratio = optimal_action_ratio(result.steps, score.movable_joints);
+  int on_undiscovered = 0, on_base = 0, with_direction = 0;
+  double direction_sum = 0;
+  for (const StepRecord& r : result.steps) {
+    on_undiscovered += r.push_on_target;
+    on_base += r.hold_joint < 0;
+    if (std::isfinite(r.push_direction_error_deg)) direction_sum += r.push_direction_error_deg, ++with_direction;
+  }
+  if (score.steps > 0) {
+    score.push_on_target_ratio = static_cast<double>(on_undiscovered) / score.steps;
+    score.hold_on_base_ratio = static_cast<double>(on_base) / score.steps;
+  }
+  if (with_direction > 0) score.push_direction_error_deg = direction_sum / with_direction;
   std::vector<int> part_ids;
   for (const GroundTruthPart& gt : result.truth_parts) part_ids.push_back(gt.part_id);
   // The curve from the per-step label volumes (t = 1..T) when the episode kept them, else the loop's own figure.

@@ -4,6 +4,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,10 @@ struct EpisodeScore {
   uint64_t seed = 0;
   int steps = 0, optimal_steps = 0, movable_joints = 0;
   double optimal_action_ratio = 0;
+  // Action diagnosis (StepRecord): fraction of steps pushing a part worth moving (StepRecord::push_on_target) / holding the base, and the
+  // mean push direction error over the steps that pushed a movable part (NaN: none did).
+  double push_on_target_ratio = 0, hold_on_base_ratio = 0;
+  double push_direction_error_deg = std::numeric_limits<double>::quiet_NaN();
   double mean_part_iou = 0;              // mean IoU over all GT parts (base included)
   std::vector<double> iou_after_step;    // mean GT-part IoU of H_t, t = 1..T (mean_part_iou of the step volumes)
   std::vector<PartScore> parts;          // one per GT part, ascending id

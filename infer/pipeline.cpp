@@ -52,9 +52,9 @@ PerceptionStep Pipeline::observe_cloud(const RecordedCloud& cloud, const char* w
   return observe(frame_from_cloud(cloud, config_.observation, grid(), static_cast<uint32_t>(seed_ + 7919u * steps_), what));
 }
 
-Action Pipeline::next_action() {
+Action Pipeline::next_action(int hold_index) {
   if (!started()) throw std::logic_error("Pipeline::next_action: observe() the object first");
-  last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_);
+  last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_, hold_index);
   have_last_action_ = true;
   return last_action_;
 }

@@ -54,7 +54,9 @@ class Pipeline {
 
   // The learned action for the current observation and history (throws before the first observe()). When the
   // next observe() sees no motion, this action's push goes into the push memory (LearnedPolicyConfig).
-  Action next_action();
+  // `hold_index` >= 0: hold that row of frame().points (a hold chosen elsewhere, e.g. by the robot's grasp
+  // planner) and choose only the push; throws std::out_of_range when it is not a row.
+  Action next_action(int hold_index = -1);
   const std::vector<FailedPush>& failed_pushes() const { return failed_; }
 
   const Frame& frame() const { return frame_; }

@@ -30,6 +30,9 @@ void episode_fields(Score& s, Fields& f) {
   f.field("optimal_steps", s.optimal_steps);
   f.field("movable_joints", s.movable_joints);
   f.field("optimal_action_ratio", s.optimal_action_ratio);
+  f.field("push_on_target_ratio", s.push_on_target_ratio);
+  f.field("hold_on_base_ratio", s.hold_on_base_ratio);
+  f.field("push_direction_error_deg", s.push_direction_error_deg);
   f.field("mean_part_iou", s.mean_part_iou);
   f.field("seconds_total", s.seconds_total);
   f.field("iou_after_step", s.iou_after_step);

@@ -8,7 +8,7 @@
 
 namespace sfa::infer {
 
-inline constexpr int kScoreJsonVersion = 1;
+inline constexpr int kScoreJsonVersion = 2;  // 2: the action diagnosis fields
 
 std::string score_to_json(const EpisodeScore& score);
 // Throws std::runtime_error "<file>: <what is wrong>" on malformed JSON, a wrong version or a missing field.

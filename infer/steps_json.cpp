@@ -49,6 +49,9 @@ std::string steps_json(const EpisodeResult& r) {
       o << "{\"type\": \"" << type_name(s.joint_type) << "\", \"axis\": " << vec3(s.joint_axis) << ", \"pivot\": "
         << vec3(s.joint_pivot) << ", \"amount\": " << num(s.joint_amount) << "}";
     }
+    o << ",\n     \"diagnosis\": {\"push_joint\": " << s.push_joint << ", \"hold_joint\": " << s.hold_joint
+      << ", \"push_on_target\": " << (s.push_on_target ? "true" : "false")
+      << ", \"push_direction_error_deg\": " << num(s.push_direction_error_deg) << "}";
     o << ",\n     \"seconds\": {\"policy\": " << num(s.seconds_policy) << ", \"simulation\": " << num(s.seconds_sim)
       << ", \"observation\": " << num(s.seconds_observe) << ", \"perception\": " << num(s.seconds_perception) << "}}";
   }

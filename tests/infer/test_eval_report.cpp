@@ -18,9 +18,10 @@ namespace {
 // One Safe, scored by two methods: sfa (ratio 0.8, IoU 0.75, door axis 2°) and heuristic (0.4, 0.5, 30°).
 std::string result_json(const char* method, double ratio, double iou, double axis_deg, double position) {
   std::ostringstream s;
-  s << R"({"version": 1, "object_id": "Safe_0", "category": "Safe", "method": ")" << method
+  s << R"({"version": 2, "object_id": "Safe_0", "category": "Safe", "method": ")" << method
     << R"(", "seed": 5, "steps": 5, "optimal_steps": )" << static_cast<int>(std::lround(ratio * 5))
-    << R"(, "movable_joints": 1, "optimal_action_ratio": )" << ratio << R"(, "mean_part_iou": )" << iou
+    << R"(, "movable_joints": 1, "optimal_action_ratio": )" << ratio << R"(, "push_on_target_ratio": 0.6, "hold_on_base_ratio": 1.0, "push_direction_error_deg": 12.5)"
+    << R"(, "mean_part_iou": )" << iou
     << R"(, "seconds_total": 12.5, "iou_after_step": [0.2, 0.4, 0.5, 0.6, )" << iou << R"(],
       "parts": [
         {"truth_id": 1, "predicted_label": 1, "iou": 0.9, "chamfer": null, "truth_type": -1, "predicted_type": -1,

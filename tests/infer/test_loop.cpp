@@ -16,6 +16,7 @@
 #include "infer/frame.h"
 #include "infer/infer_job.h"
 #include "infer/joint_fusion.h"
+#include "infer/metrics.h"
 #include "infer/motion_amount.h"
 #include "infer/pipeline.h"
 #include "models/voxel_volume.h"
@@ -241,6 +242,17 @@ TEST(Loop, TheOraclePolicyMovesAnUndiscoveredPart) {
   if (datagen::plannable_joints(obj).size() >= 2) {
     EXPECT_TRUE(r.steps[1].optimal);
   }
+  // The action diagnosis: GT-Act holds the base and pushes an undiscovered part along its canonical motion.
+  for (const StepRecord& s : r.steps) {
+    EXPECT_EQ(s.hold_joint, -1) << "step " << s.t;
+    EXPECT_GE(s.push_joint, 0) << "step " << s.t;
+    EXPECT_TRUE(s.push_on_target) << "step " << s.t;
+    EXPECT_LT(s.push_direction_error_deg, 0.01) << "step " << s.t;
+  }
+  const EpisodeScore score = score_episode(r, 200);
+  EXPECT_DOUBLE_EQ(score.push_on_target_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(score.hold_on_base_ratio, 1.0);
+  EXPECT_LT(score.push_direction_error_deg, 0.01);
 }
 
 TEST(Loop, MissingOrMismatchedWeightsAreOneClearError) {

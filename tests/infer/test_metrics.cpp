@@ -102,12 +102,19 @@ TEST(ScoreEpisode, HandMadeEpisode) {
   r.steps[0].moved_joints = {0}, r.steps[0].part_label = 3, r.steps[0].joint_type = kRevolute;
   r.steps[0].joint_axis = {0, 0, -1}, r.steps[0].joint_amount = -0.4, r.steps[0].part_iou_after = 0.5;
   r.steps[1].moved_joints = {0}, r.steps[1].part_iou_after = 0.7;   // moved joint 0 again: not optimal
+  // Action diagnosis: step 1 pushed the undiscovered door 30° off its motion holding the base; step 2 pushed the
+  // base (no direction error) holding the drawer.
+  r.steps[0].push_joint = 0, r.steps[0].push_on_target = true, r.steps[0].push_direction_error_deg = 30;
+  r.steps[1].hold_joint = 2;
   // No per-step label volumes: the curve is the loop's part_iou_after.
 
   const EpisodeScore s = score_episode(r);
   EXPECT_EQ(s.movable_joints, 2);
   EXPECT_EQ(s.optimal_steps, 1);
   EXPECT_DOUBLE_EQ(s.optimal_action_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.push_on_target_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.hold_on_base_ratio, 0.5);
+  EXPECT_DOUBLE_EQ(s.push_direction_error_deg, 30.0);   // the mean over the one step on a movable part
   EXPECT_NEAR(s.mean_part_iou, (1.0 + 2.0 / 3.0 + 2.0 / 3.0) / 3.0, 1e-12);
   EXPECT_EQ(s.iou_after_step, (std::vector<double>{0.5, 0.7}));
   ASSERT_EQ(s.parts.size(), 3u);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -68,4 +69,32 @@ TEST(PushMemory, TheOtherSignThenAnotherPlace) {
   const Action again = act(f, c, {{first.push_point, first.push_direction}, {first.push_point, -first.push_direction}});
   EXPECT_EQ(again.push_index, first.push_index);
   EXPECT_NEAR((again.push_direction - first.push_direction).norm(), 0.0, 1e-6);
+}
+
+TEST(PushDirection, NormalKeepsThePointAndTakesTheFlowsSide) {
+  const Fixture f = make_fixture();
+  LearnedPolicyConfig flow_config, normal_config;
+  normal_config.push_direction = PushDirection::Normal;
+  const Action by_flow = act(f, flow_config, {});
+  const Action by_normal = act(f, normal_config, {});
+  EXPECT_EQ(by_normal.push_index, by_flow.push_index);
+  EXPECT_EQ(by_normal.hold_index, by_flow.hold_index);
+  // Every fixture normal is +z: the push is +-z, on the side of the predicted flow.
+  EXPECT_FLOAT_EQ(std::abs(by_normal.push_direction.z()), 1.0f);
+  EXPECT_EQ(by_normal.push_direction.z() > 0, by_flow.push_direction.z() > 0);
+  EXPECT_EQ(parse_push_direction("normal"), PushDirection::Normal);
+  EXPECT_STREQ(push_direction_name(PushDirection::Flow), "flow");
+  EXPECT_THROW(parse_push_direction("tangent"), std::invalid_argument);
+}
+
+TEST(FixedHold, HoldsTheGivenRowAndPushesElsewhere) {
+  const Fixture f = make_fixture();
+  const LearnedPolicyConfig c;
+  nn::Rng rng(3);
+  const Action a = learned_action(*f.hold, *f.push, f.frame, f.history, c, rng, {}, 17);
+  EXPECT_EQ(a.hold_index, 17);
+  EXPECT_FLOAT_EQ(a.hold_point.x(), f.frame.points.data<float>()[17 * 9]);
+  EXPECT_GE(a.push_index, 0);
+  EXPECT_NE(a.push_index, 17);
+  EXPECT_THROW(learned_action(*f.hold, *f.push, f.frame, f.history, c, rng, {}, 300), std::out_of_range);
 }

@@ -49,36 +49,12 @@ PushDirection parse_push_direction(const std::string& name) {
   throw std::invalid_argument("unknown push direction '" + name + "' (flow or normal)");
 }
 
-Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
-                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
-                      const std::vector<FailedPush>& failed, int fixed_hold) {
-  check_frame(frame);
-  NoGrad no_grad;
-  const models::VoxelGrid& grid = hold.config().grid;
+namespace {
+
+// The push given a hold (fills the push fields of `a`): the point of largest push score, with the push memory.
+void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& at_points,
+                 const LearnedPolicyConfig& config, nn::Rng& rng, const std::vector<FailedPush>& failed, Action& a) {
   const int64_t n = frame.points.size(0);
-  Tensor at_points = models::sample_history(history, frame.points, grid);
-  if (config.zero_history) at_points = Tensor::zeros(at_points.shape());
-
-  Action a;
-  if (fixed_hold >= 0) {
-    if (fixed_hold >= n)
-      throw std::out_of_range("action: hold row " + std::to_string(fixed_hold) + " of " + std::to_string(n) + " points");
-    a.hold_index = fixed_hold;
-    a.hold_score = std::numeric_limits<double>::quiet_NaN();  // not scored
-  } else {
-    const std::vector<float> logits =
-        hold.forward(models::make_hold_input(frame.points, at_points)).to_vector<float>();
-    std::vector<int> order(n);
-    std::iota(order.begin(), order.end(), 0);
-    const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
-    // Highest scores first; equal scores by index, so the draw is reproducible.
-    std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                      [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
-    a.hold_index = order[rng.randint(k)];
-    a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[a.hold_index])));
-  }
-  a.hold_point = point_of(frame, a.hold_index);
-
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
   const Tensor output = push.forward(models::make_push_input(frame.points, at_points, h));
@@ -115,6 +91,65 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
   if (config.push_direction == PushDirection::Normal && normal.norm() > 1e-6f)
     d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
+}
+
+}  // namespace
+
+const char* hold_rule_name(HoldRule r) { return r == HoldRule::Draw ? "draw" : "far"; }
+
+HoldRule parse_hold_rule(const std::string& name) {
+  if (name == "draw") return HoldRule::Draw;
+  if (name == "far") return HoldRule::Far;
+  throw std::invalid_argument("unknown hold rule '" + name + "' (draw or far)");
+}
+
+Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
+                      const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
+                      const std::vector<FailedPush>& failed, int fixed_hold) {
+  check_frame(frame);
+  NoGrad no_grad;
+  const models::VoxelGrid& grid = hold.config().grid;
+  const int64_t n = frame.points.size(0);
+  Tensor at_points = models::sample_history(history, frame.points, grid);
+  if (config.zero_history) at_points = Tensor::zeros(at_points.shape());
+
+  Action a;
+  std::vector<int> top;  // the top_k hold candidates, best first
+  std::vector<float> logits;
+  if (fixed_hold >= 0) {
+    if (fixed_hold >= n)
+      throw std::out_of_range("action: hold row " + std::to_string(fixed_hold) + " of " + std::to_string(n) + " points");
+    a.hold_index = fixed_hold;
+    a.hold_score = std::numeric_limits<double>::quiet_NaN();  // not scored
+  } else {
+    logits = hold.forward(models::make_hold_input(frame.points, at_points)).to_vector<float>();
+    std::vector<int> order(n);
+    std::iota(order.begin(), order.end(), 0);
+    const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
+    // Highest scores first; equal scores by index, so the draw is reproducible.
+    std::partial_sort(order.begin(), order.begin() + k, order.end(),
+                      [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
+    top.assign(order.begin(), order.begin() + k);
+    a.hold_index = top[rng.randint(k)];
+  }
+  auto set_hold = [&](int i) {
+    a.hold_index = i;
+    a.hold_point = point_of(frame, i);
+    if (!logits.empty()) a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[i])));
+  };
+  set_hold(a.hold_index);
+  choose_push(push, frame, at_points, config, rng, failed, a);
+  if (config.hold_rule == HoldRule::Far && !top.empty()) {
+    // Of the hold candidates, the one farthest from that push (ties to the better score), then the push again.
+    int far = top[0];
+    for (int i : top)
+      if ((point_of(frame, i) - a.push_point).squaredNorm() > (point_of(frame, far) - a.push_point).squaredNorm())
+        far = i;
+    if (far != a.hold_index) {
+      set_hold(far);
+      choose_push(push, frame, at_points, config, rng, failed, a);
+    }
+  }
   return a;
 }
 

@@ -35,12 +35,22 @@ enum class PushDirection { Flow, Normal };
 const char* push_direction_name(PushDirection d);
 PushDirection parse_push_direction(const std::string& name);  // "flow" | "normal"; throws otherwise
 
+// Which of the hold net's top_k candidates is held:
+//  * Draw (the paper): a uniform draw;
+//  * Far (this project's deviation, docs/infer.md): the one farthest from the push chosen given the drawn hold,
+//    then the push is chosen again given it — a hold on the part to be pushed blocks it, and the farthest
+//    candidate is the least likely to be on that part.
+enum class HoldRule { Draw, Far };
+const char* hold_rule_name(HoldRule r);
+HoldRule parse_hold_rule(const std::string& name);  // "draw" | "far"; throws otherwise
+
 struct LearnedPolicyConfig {
   int top_k = 100;            // paper: uniform among the 100 best hold scores
   bool zero_history = false;  // the NoHistory ablation: H_t at the points zeroed
   bool push_memory = true;    // remember pushes that moved nothing (false = the paper's memoryless policy)
   double memory_radius = 0.15;  // normalised units: a push point this close to a failed one is "the same place"
   PushDirection push_direction = PushDirection::Flow;
+  HoldRule hold_rule = HoldRule::Draw;
 };
 
 // A push after which perception saw no motion.

@@ -48,6 +48,8 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
   if (method == "normal-push") o.pipeline.policy.push_direction = PushDirection::Normal;
   if (method == "flow-push") o.pipeline.policy.push_direction = PushDirection::Flow;
   if (method == "gt-hold") o.oracle_hold = true;  // a diagnostic: sfa's push with a GT base hold
+  if (method == "far-hold") o.pipeline.policy.hold_rule = HoldRule::Far;
+  if (method == "draw-hold") o.pipeline.policy.hold_rule = HoldRule::Draw;
   return o;
 }
 
@@ -68,7 +70,7 @@ std::string job_text(const EvalJob& job) {
 
 const std::vector<std::string>& eval_method_names() {
   static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
-                                                 "no-memory", "normal-push", "flow-push", "gt-hold"};
+                                                 "no-memory", "normal-push", "flow-push", "gt-hold", "far-hold", "draw-hold"};
   return names;
 }
 
@@ -76,7 +78,7 @@ const std::vector<std::string>& eval_default_methods() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> v;
     for (const std::string& m : eval_method_names())
-      if (m != "no-memory" && m != "normal-push" && m != "flow-push" && m != "gt-hold")
+      if (m == "sfa" || m == "gt-act" || m == "random-act" || m == "no-history" || m == "heuristic")
         v.push_back(m);  // the variants of sfa's own policy are asked for by name
     return v;
   }();
@@ -91,7 +93,7 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
     const auto& known = eval_method_names();
     if (std::find(known.begin(), known.end(), name) == known.end())
       throw std::invalid_argument("--methods: unknown method '" + name +
-                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory, normal-push, flow-push, gt-hold)");
+                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory, normal-push, flow-push, gt-hold, far-hold, draw-hold)");
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw std::invalid_argument("--methods: '" + name + "' given twice");
     out.push_back(name);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include "infer/action_policy.h"
 #include "models/model_io.h"
+#include "models/point_input.h"
 #include "nn/init.h"
 #include "tests/infer/tiny_weights.h"
 
@@ -97,4 +99,29 @@ TEST(FixedHold, HoldsTheGivenRowAndPushesElsewhere) {
   EXPECT_GE(a.push_index, 0);
   EXPECT_NE(a.push_index, 17);
   EXPECT_THROW(learned_action(*f.hold, *f.push, f.frame, f.history, c, rng, {}, 300), std::out_of_range);
+}
+
+TEST(HoldRule, FarHoldsTheTopCandidateFarthestFromTheDrawnPush) {
+  const Fixture f = make_fixture();
+  LearnedPolicyConfig draw, far;
+  far.hold_rule = HoldRule::Far;
+  far.top_k = draw.top_k = 20;
+  const Action first = act(f, draw, {});  // the same rng stream: Far starts from this hold and push
+  const Action a = act(f, far, {});
+  // The top 20 hold candidates, recomputed here.
+  const Tensor at = models::sample_history(f.history, f.frame.points, f.hold->config().grid);
+  const std::vector<float> logits = f.hold->forward(models::make_hold_input(f.frame.points, at)).to_vector<float>();
+  std::vector<int> order(logits.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int x, int y) { return logits[x] > logits[y] || (logits[x] == logits[y] && x < y); });
+  const float* p = f.frame.points.data<float>();
+  auto dist = [&](int i) {
+    return std::hypot(p[9 * i] - first.push_point.x(), p[9 * i + 1] - first.push_point.y(), p[9 * i + 2] - first.push_point.z());
+  };
+  ASSERT_NE(std::find(order.begin(), order.begin() + 20, a.hold_index), order.begin() + 20);
+  for (int k = 0; k < 20; ++k) EXPECT_LE(dist(order[k]), dist(a.hold_index) + 1e-6) << order[k];
+  EXPECT_NE(a.push_index, a.hold_index);
+  EXPECT_EQ(parse_hold_rule("far"), HoldRule::Far);
+  EXPECT_STREQ(hold_rule_name(HoldRule::Draw), "draw");
+  EXPECT_THROW(parse_hold_rule("near"), std::invalid_argument);
 }

@@ -28,6 +28,7 @@
 #include "bench/bench_clock.h"
 #include "models/model_io.h"
 #include "models/sparse_sites.h"
+#include "models/record_input.h"
 #include "models/voxel_volume.h"
 #include "nn/conv.h"
 #include "nn/optim.h"
@@ -75,13 +76,9 @@ datagen::dataset::DatasetReader open_at(const std::string& path, int64_t res) {
   return datagen::dataset::DatasetReader(path, static_cast<int>(stored / res));
 }
 
-Tensor voxels(const datagen::dataset::StepRecord& s, int64_t v) {
-  return models::densify_features_ijk(s.voxels.ijk, s.voxels.features, models::kVoxelChannels, v);
-}
-
 int run_conv(const std::string& data, int64_t res, int64_t cin, int64_t cout, int64_t reps) {
   const auto reader = open_at(data, res);
-  const Tensor v1 = voxels(reader.read_step(0, 1), res);
+  const Tensor v1 = models::record_voxels(reader.read_step(0, 1).voxels);
   const Tensor mask = reshape(narrow(v1, 0, 0, 1), {1, res, res, res});
   std::shared_ptr<const nn::SparseLevel> level = nn::SparseLevel::from_mask(mask);
   nn::Rng rng(1);
@@ -117,7 +114,7 @@ int run_train(const std::string& data, const std::string& net, const std::string
   const int64_t v = cfg.grid.resolution;
   const auto reader = open_at(data, v);
   const auto s0 = reader.read_step(0, 0), s1 = reader.read_step(0, 1);
-  const Tensor v0 = unsqueeze(voxels(s0, v), 0), v1 = unsqueeze(voxels(s1, v), 0);
+  const Tensor v0 = unsqueeze(models::record_voxels(s0.voxels), 0), v1 = unsqueeze(models::record_voxels(s1.voxels), 0);
   Tensor input, agg_target;
   train::JointTargets jt;
   if (net == "joint") {
@@ -129,9 +126,8 @@ int run_train(const std::string& data, const std::string& net, const std::string
     jt.axis = concat({Tensor::zeros(one), Tensor::zeros(one), Tensor::ones(one)}, 1);
     jt.distance = Tensor::full(one, 0.5);
   } else {
-    const Tensor h0 = models::densify_labels_ijk(s0.history.ijk, s0.history.labels, v);
-    input = models::make_aggregation_input(unsqueeze(models::one_hot_labels(h0), 0), v0, v1);
-    agg_target = unsqueeze(models::densify_labels_ijk(s1.history.ijk, s1.history.labels, v), 0);
+    input = unsqueeze(models::record_aggregation_input(s0.history, s0.voxels, s1.voxels), 0);
+    agg_target = unsqueeze(models::record_labels(s1.history), 0);
   }
   const std::array<double, 7> weights{0.05, 1, 1, 1, 1, 1, 1};
   double seconds[2] = {0, 0}, cpu[2] = {0, 0};
@@ -170,10 +166,8 @@ int run_coverage(const std::string& data, int64_t res) {
     auto prev = reader.read_step(e, 0);
     for (int t = 1; t <= reader.header().num_steps; ++t) {
       auto now = reader.read_step(e, t);
-      const Tensor h0 = models::densify_labels_ijk(prev.history.ijk, prev.history.labels, v);
-      const Tensor input = unsqueeze(models::make_aggregation_input(models::one_hot_labels(h0), voxels(prev, v),
-                                                                    voxels(now, v)), 0);
-      const Tensor h1 = models::densify_labels_ijk(now.history.ijk, now.history.labels, v);
+      const Tensor input = unsqueeze(models::record_aggregation_input(prev.history, prev.voxels, now.voxels), 0);
+      const Tensor h1 = models::record_labels(now.history);
       const int64_t* lab = h1.data<int64_t>();
       std::vector<int64_t> wanted, part;
       for (int64_t k = 0; k < h1.numel(); ++k) {

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "models/model_config.h"
 
 namespace sfa::train {
 
@@ -98,6 +102,24 @@ ds::SparseVolume augment_volume(const VolumeAugment& aug, const ds::SparseVolume
         c = aug.color.apply(c, k);
       }
   return out;
+}
+
+void soften_history(Tensor& input, double noise, bool enabled, nn::Rng& rng) {
+  const int64_t C = models::kHistoryChannels;
+  if (!input.defined() || input.dim() != 4 || input.size(0) != models::kAggregationInputChannels ||
+      input.dtype() != DType::F32)
+    throw std::invalid_argument("soften_history: expected a float32 aggregation input [21, v, v, v], got " +
+                                (input.defined() ? input.str() : std::string("undefined")));
+  const double e = rng.uniform(0.0, noise);
+  if (!enabled || e <= 0) return;
+  const int64_t vol = input.numel() / input.size(0);
+  float* d = input.data<float>();
+  for (int64_t x = 0; x < vol; ++x) {
+    double r[models::kHistoryChannels], total = 0;
+    for (int64_t c = 0; c < C; ++c) total += r[c] = rng.uniform();
+    for (int64_t c = 0; c < C; ++c)
+      d[c * vol + x] = static_cast<float>((1 - e) * d[c * vol + x] + e * r[c] / total);
+  }
 }
 
 }  // namespace sfa::train

@@ -11,6 +11,7 @@
 
 #include "datagen/dataset/schema.h"
 #include "nn/init.h"
+#include "tensor/tensor.h"
 #include "train/train_config.h"
 
 namespace sfa::train {
@@ -45,5 +46,11 @@ void augment_points(const PointAugment& aug, std::vector<float>& points, std::ve
 // A volume of resolution v turned by quarter_turns * 90 degrees about Z: voxel (i, j, k) -> (v-1-j, i, k) per
 // turn, mean normals (feature channels 1..3) turned, colours (4..6) jittered. Label volumes just move.
 datagen::dataset::SparseVolume augment_volume(const VolumeAugment& aug, const datagen::dataset::SparseVolume& volume);
+
+// The aggregation input's history H_{t-1} (channels 0..6 of a built [21, v, v, v] input, one-hot from the record)
+// in place: (1 - e) one-hot + e r, r a random distribution per voxel and e ~ U(0, noise) per sample, so the net
+// also sees inputs like its own soft predictions, not only certain ones. e is drawn even when disabled (a
+// validation batch draws as a training batch does); nothing changes then.
+void soften_history(Tensor& aggregation_input, double noise, bool enabled, nn::Rng& rng);
 
 }  // namespace sfa::train

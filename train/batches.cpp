@@ -5,7 +5,7 @@
 #include <string>
 
 #include "core/h5_file.h"
-#include "models/voxel_volume.h"
+#include "models/record_input.h"
 #include "tensor/ops.h"
 #include "train/augment.h"
 
@@ -41,13 +41,6 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
                              std::to_string(s.flow.size() / 3) + " points");
   const PointAugment aug = draw_point_augment(spec.config->augment, spec.augment, rng);
   augment_points(aug, s.points, {s.flow.data(), s.flow_all.data(), s.push_flow.data()}, n, rng);
-  std::vector<float> history(n * models::kHistoryChannels, 0.0f);
-  for (size_t i = 0; i < n; ++i) {
-    if (s.label[i] >= models::kHistoryChannels)
-      throw std::runtime_error(where(reader, ref) + ": point " + std::to_string(i) + " has history label " +
-                               std::to_string(s.label[i]) + " outside 0..6");
-    history[i * models::kHistoryChannels + s.label[i]] = 1.0f;
-  }
   auto magnitude = [](const std::vector<float>& f, size_t i) {
     return std::hypot(f[3 * i], f[3 * i + 1], f[3 * i + 2]);
   };
@@ -66,11 +59,13 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
   }
   const std::vector<size_t>& pool = kind != PushTarget::Move && !still_target.empty() ? still_target : still;
   const size_t hold = pool.empty() ? least : pool[rng.randint(static_cast<int64_t>(pool.size()))];
-  const std::array<float, 3> hold_point{s.points[hold * 9], s.points[hold * 9 + 1], s.points[hold * 9 + 2]};
-  const Tensor points = Tensor::from_vector(s.points, {static_cast<int64_t>(n), ds::kPointChannels});
-  const Tensor h = Tensor::from_vector(history, {static_cast<int64_t>(n), models::kHistoryChannels});
-  hold_in.push_back(models::make_hold_input(points, h));
-  push_in.push_back(models::make_push_input(points, h, hold_point));
+  try {
+    models::ActionInputs in = models::record_action_inputs(s.points, s.label, hold);
+    hold_in.push_back(std::move(in.hold));
+    push_in.push_back(std::move(in.push));
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(where(reader, ref) + ": " + e.what());
+  }
   for (size_t i = 0; i < n; ++i) {
     targets.hold.push_back(s.hold[i] ? 1.0f : 0.0f);
     targets.moving_target.push_back(magnitude(target, i) >= eps ? 1.0f : 0.0f);
@@ -81,27 +76,6 @@ void build_action_sample(const ds::DatasetReader& reader, const BatchSpec& spec,
   targets.flow_move.insert(targets.flow_move.end(), s.flow.begin(), s.flow.end());
   targets.flow_all.insert(targets.flow_all.end(), s.flow_all.begin(), s.flow_all.end());
   targets.flow_target.insert(targets.flow_target.end(), target.begin(), target.end());
-}
-
-Tensor dense_features(const ds::SparseVolume& v) {
-  return models::densify_features_ijk(v.ijk, v.features, ds::kVoxelChannels, v.resolution);
-}
-
-// (1 - e) one-hot + e r, r a random distribution per voxel and e ~ U(0, noise) per sample: inputs that look
-// like the aggregation net's own soft predictions, not only certain ones.
-Tensor noisy_history(const Tensor& labels, double noise, bool enabled, nn::Rng& rng) {
-  Tensor h = models::one_hot_labels(labels);
-  const double e = rng.uniform(0.0, noise);
-  if (!enabled || e <= 0) return h;
-  const int64_t C = models::kHistoryChannels, vol = labels.numel();
-  float* d = h.data<float>();
-  for (int64_t x = 0; x < vol; ++x) {
-    double r[models::kHistoryChannels], total = 0;
-    for (int64_t c = 0; c < C; ++c) total += r[c] = rng.uniform();
-    for (int64_t c = 0; c < C; ++c)
-      d[c * vol + x] = static_cast<float>((1 - e) * d[c * vol + x] + e * r[c] / total);
-  }
-  return h;
 }
 
 }  // namespace
@@ -151,12 +125,11 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
       const ds::StepRecord prev = read_step(reader, refs[i].episode, refs[i].step - 1);
       const ds::StepRecord cur = read_step(reader, refs[i].episode, refs[i].step);
       const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
-      const ds::SparseVolume hp = augment_volume(aug, prev.history), ht = augment_volume(aug, cur.history);
-      const Tensor h_prev = noisy_history(models::densify_labels_ijk(hp.ijk, hp.labels, v),
-                                          cfg.aggregation.history_noise, spec.augment, rng);
-      inputs.push_back(models::make_aggregation_input(h_prev, dense_features(augment_volume(aug, prev.voxels)),
-                                                      dense_features(augment_volume(aug, cur.voxels))));
-      targets.push_back(models::densify_labels_ijk(ht.ijk, ht.labels, v));
+      Tensor input = models::record_aggregation_input(
+          augment_volume(aug, prev.history), augment_volume(aug, prev.voxels), augment_volume(aug, cur.voxels));
+      soften_history(input, cfg.aggregation.history_noise, spec.augment, rng);
+      inputs.push_back(input);
+      targets.push_back(models::record_labels(augment_volume(aug, cur.history)));
     }
     b->samples = static_cast<int64_t>(refs.size());
     b->input = stack(inputs, 0);
@@ -174,8 +147,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     const ds::StepRecord prev = read_step(reader, refs[s].episode, refs[s].step - 1);
     const ds::StepRecord cur = read_step(reader, refs[s].episode, refs[s].step);
     const VolumeAugment aug = draw_volume_augment(cfg.augment, spec.augment, rng);
-    inputs.push_back(models::make_joint_input(dense_features(augment_volume(aug, prev.voxels)),
-                                              dense_features(augment_volume(aug, cur.voxels))));
+    inputs.push_back(models::record_joint_input(augment_volume(aug, prev.voxels), augment_volume(aug, cur.voxels)));
     const ds::MoveRecord& m = prev.move;
     const double turn = aug.quarter_turns * M_PI / 2;
     const std::array<float, 3> ax = rotate_z(m.axis, turn), pv = rotate_z(m.pivot, turn);

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/sparse_volume.h"
+
 namespace sfa::datagen::dataset {
 
 // 2: metadata and data checksummed (HDF5 1.10 file format + Fletcher-32 chunks).
@@ -33,16 +35,8 @@ struct DatasetHeader {
   float voxel_size() const { return grid_extent / static_cast<float>(resolution); }
 };
 
-// A sparse voxel volume in COO form: (i, j, k) per occupied voxel (i along x, k along z, lexicographic order),
-// with either features (V_t, kVoxelChannels per voxel) or one label per voxel (H_t^gt).
-struct SparseVolume {
-  int resolution = 0;
-  std::vector<uint16_t> ijk;     // [m, 3]
-  std::vector<float> features;   // [m, 7] for V_t; empty for labels
-  std::vector<uint8_t> labels;   // [m] for H_t^gt; empty for V_t
-
-  size_t size() const { return ijk.size() / 3; }
-};
+// V_t and H_t^gt in COO form (core/sparse_volume.h: the record's volume type, shared with train and models).
+using SparseVolume = core::SparseVolume;
 
 // The move t -> t+1 done after observation t.
 struct MoveRecord {

@@ -1,4 +1,4 @@
-// Input helpers: voxel of a point, history sampling, hold/push point inputs, batching, dense volumes.
+// Input helpers: voxel of a point, history sampling, hold/push point inputs, batching, dense volumes, record inputs.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "models/point_input.h"
+#include "models/record_input.h"
 #include "models/voxel_volume.h"
 #include "tensor/ops.h"
 #include "tests/common/helpers.h"
@@ -196,4 +197,47 @@ TEST(VoxelVolumes, InitialHistoryAndNetInputs) {
   EXPECT_NE(error_of([&] { make_aggregation_input(Tensor::zeros({5, 2, 2, 2}), v0, v0); })
                 .find("input 0 must have 7 channels"),
             std::string::npos);
+}
+
+TEST(RecordInputs, ActionInputsFromPointsAndLabels) {
+  // Two points; labels 1 and 3 become one-hot rows; the push input adds the distance to point 1 (the hold point).
+  const std::vector<float> points{0, 0, 0, 0, 0, 1, 0.1f, 0.2f, 0.3f,  //
+                                  3, 4, 0, 1, 0, 0, 0.4f, 0.5f, 0.6f};
+  const ActionInputs in = record_action_inputs(points, {1, 3}, 1);
+  EXPECT_EQ(in.hold.p.to_vector<float>(), (std::vector<float>{0, 0, 0, 3, 4, 0}));
+  EXPECT_EQ(in.hold.x.shape(), (Shape{2, 13}));
+  EXPECT_EQ(in.push.x.shape(), (Shape{2, 14}));
+  const std::vector<float> x = in.push.x.to_vector<float>();
+  const std::vector<float> row0{0, 0, 1, 0.1f, 0.2f, 0.3f, 0, 1, 0, 0, 0, 0, 0, 5};
+  const std::vector<float> row1{1, 0, 0, 0.4f, 0.5f, 0.6f, 0, 0, 0, 1, 0, 0, 0, 0};
+  EXPECT_EQ(std::vector<float>(x.begin(), x.begin() + 14), row0);
+  EXPECT_EQ(std::vector<float>(x.begin() + 14, x.end()), row1);
+  EXPECT_EQ(error_of([&] { record_action_inputs(points, {1, 7}, 0); }),
+            "record_action_inputs: point 1 has history label 7 outside 0..6");
+  EXPECT_EQ(error_of([&] { record_action_inputs(points, {1, 3}, 2); }),
+            "record_action_inputs: hold point 2 of 2 points");
+  EXPECT_EQ(error_of([&] { record_action_inputs(points, {1}, 0); }),
+            "record_action_inputs: 18 point values for 1 point labels (9 per point)");
+}
+
+TEST(RecordInputs, VolumeInputsFromSparseVolumes) {
+  // v = 2: voxel (1, 0, 1) is linear index (1 * 2 + 0) * 2 + 1 = 5.
+  core::SparseVolume history, voxels;
+  history.resolution = voxels.resolution = 2;
+  history.ijk = voxels.ijk = {1, 0, 1};
+  history.labels = {4};
+  voxels.features = {1, 0, 0, 1, 0.5f, 0.25f, 0.125f};
+  const Tensor agg = record_aggregation_input(history, voxels, voxels);
+  ASSERT_EQ(agg.shape(), (Shape{21, 2, 2, 2}));
+  const float* a = agg.data<float>();
+  for (int e = 0; e < 8; ++e) {
+    EXPECT_EQ(a[0 * 8 + e], e == 5 ? 0.0f : 1.0f) << e;  // free space everywhere but the listed voxel
+    EXPECT_EQ(a[4 * 8 + e], e == 5 ? 1.0f : 0.0f) << e;
+    EXPECT_EQ(a[(7 + 6) * 8 + e], e == 5 ? 0.125f : 0.0f) << e;   // V_{t-1}'s blue
+    EXPECT_EQ(a[(14 + 3) * 8 + e], e == 5 ? 1.0f : 0.0f) << e;    // V_t's normal z
+  }
+  EXPECT_EQ(record_labels(history).to_vector<int64_t>(), (std::vector<int64_t>{0, 0, 0, 0, 0, 4, 0, 0}));
+  const Tensor joint = record_joint_input(voxels, voxels);
+  ASSERT_EQ(joint.shape(), (Shape{14, 2, 2, 2}));
+  EXPECT_EQ(joint.data<float>()[(7 + 4) * 8 + 5], 0.5f);
 }

@@ -145,19 +145,31 @@ Tensor max_pool3d(const Tensor& x, int64_t kernel, int64_t stride, const std::st
 
 // ---- layers ----
 
+namespace {
+
+// PyTorch's default initialisation of both conv layers, drawn weight first: kaiming_uniform(a = sqrt 5), then
+// the bias U(-1/sqrt(fan_in), 1/sqrt(fan_in)).
+Tensor conv_weight(const Shape& shape, int64_t fan_in, Rng& rng) {
+  Tensor w = Tensor::empty(shape);
+  kaiming_uniform_(w, fan_in, std::sqrt(5.0), rng);
+  return w;
+}
+
+Tensor conv_bias(int64_t cout, int64_t fan_in, Rng& rng) {
+  Tensor b = Tensor::empty({cout});
+  const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
+  uniform_(b, -bound, bound, rng);
+  return b;
+}
+
+}  // namespace
+
 Conv3d::Conv3d(int64_t cin, int64_t cout, int64_t k, int64_t s, int64_t p, bool with_bias, Rng& rng)
     : in_channels(cin), out_channels(cout), kernel(k), stride(s), padding(p) {
   if (cin < 1 || cout < 1 || k < 1 || s < 1 || p < 0) throw std::invalid_argument(name() + ": bad configuration");
-  const int64_t fan_in = cin * k * k * k;
-  weight = Tensor::empty({cout, cin, k, k, k});
-  kaiming_uniform_(weight, fan_in, std::sqrt(5.0), rng);
+  weight = conv_weight({cout, cin, k, k, k}, cin * k * k * k, rng);
   register_parameter("weight", weight);
-  if (with_bias) {
-    bias = Tensor::empty({cout});
-    const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
-    uniform_(bias, -bound, bound, rng);
-    register_parameter("bias", bias);
-  }
+  if (with_bias) register_parameter("bias", bias = conv_bias(cout, cin * k * k * k, rng));
 }
 
 std::string Conv3d::name() const {
@@ -172,16 +184,9 @@ ConvTranspose3d::ConvTranspose3d(int64_t cin, int64_t cout, int64_t k, int64_t s
     : in_channels(cin), out_channels(cout), kernel(k), stride(s), padding(p), output_padding(op) {
   if (cin < 1 || cout < 1 || k < 1 || s < 1 || p < 0 || op < 0 || op >= s)
     throw std::invalid_argument(name() + ": bad configuration");
-  const int64_t fan_in = cout * k * k * k;
-  weight = Tensor::empty({cin, cout, k, k, k});
-  kaiming_uniform_(weight, fan_in, std::sqrt(5.0), rng);
+  weight = conv_weight({cin, cout, k, k, k}, cout * k * k * k, rng);  // PyTorch's fan_in of a transposed conv
   register_parameter("weight", weight);
-  if (with_bias) {
-    bias = Tensor::empty({cout});
-    const double bound = 1.0 / std::sqrt(static_cast<double>(fan_in));
-    uniform_(bias, -bound, bound, rng);
-    register_parameter("bias", bias);
-  }
+  if (with_bias) register_parameter("bias", bias = conv_bias(cout, cout * k * k * k, rng));
 }
 
 std::string ConvTranspose3d::name() const {

@@ -3,14 +3,27 @@
 #   scripts/test.sh [ctest args]             Release build in build/
 #   scripts/test.sh --sanitize [ctest args]  ASan + UBSan build in build-sanitize/ (-O1 -g), whole suite; any
 #                                            sanitizer report fails its test (halt_on_error, no UB recovery)
-# Sanitizer status (issue 14, 2026-12-15, on the shared 2-core dev machine, -j1 at nice 19 beside three trainings,
-# so the times are wall clock on a fraction of one core):
+# Sanitizer status (issue 14, 2026-12-15, commit defaef0, on the shared 2-core dev machine, -j1 at nice 19 beside
+# the lead's trainings and evals: at load 5-6.5 a compile got 2-3% of a core, so these are wall-clock times):
 #   clean: test_core (16 tests), test_tensor (72, 31 s), test_nn_core (37, 6 s; its checkpoint mutation test found
 #   HDF5's wild free on a damaged dense group, now avoided in core::h5::child_names), test_datagen_objects and
-#   test_datagen_dataset (the earlier run; LSan suppressions for HDF5's error-path leaks in scripts/lsan.supp).
-#   not yet run under it: test_nn_conv, _nn_point, _nn_sparse, _datagen_procedural, _sim, _render, _episodes,
-#   _models, _train, _infer, _cli — the build did not get that far in the session: 43 min for the first 56% (every
-#   library but half of infer/; infer/heuristic_perception.cpp alone 25 min), then 2-15 min per test binary.
+#   test_datagen_dataset (the earlier run; LSan suppressions for HDF5's error-path leaks in scripts/lsan.supp);
+#   test_nn_conv (29 tests, built in 112 s, run 4 s), test_nn_point (26; 37 s, 1 s), test_nn_sparse (16; 20 s, 1 s),
+#   test_datagen_procedural (9 run, its 3 ObjectsCli tests skip without the sanitized sfa; 19 min with its three
+#   libraries, run 33 s), test_datagen_sim (12; test files as one unit 102 s, run 7 s), test_datagen_render (24 of
+#   25; 206 s, run 138 s; Inspect.CommandWrites... needs the sanitized sfa binary),
+#   test_datagen_episodes (19; its libraries dataset + episodes 987 s + 79 s, test files 590 s, run 29 s),
+#   test_models (43; libraries 465 s, run 242 s, the slowest: Nets.AggregationNetOverfitsFourVolumes 99 s).
+#   test_train (31 of 32; library 184 s, run 219 s; TrainerTest.CommandReportsBadInput needs the sanitized sfa).
+#   not yet run under it: test_infer, test_cli and the 5 tests above that call sfa: sfa_infer and app/ (32 files)
+#   did not finish building in the session.
+#   (the sim/render/episodes/models test files and the dataset/episodes/models/train libraries were compiled by
+#   hand, one translation unit per suite or library with CMake's flags, to cut header parsing on the starved cores.)
+#   Stale objects are a trap here: after a rebase, make rebuilt too little (an interrupted build leaves
+#   compiler_depend.make without header dependencies), and objects built before 56b226c / ModelConfig's push_head
+#   crashed test_datagen_episodes (in gtest's printer) and test_models (~JointNet) with layout mismatches between
+#   old objects and new headers, not code defects: both ran clean once their libraries were rebuilt. Rebuild with
+#   `cmake --build build-sanitize --clean-first` after a rebase that changes headers.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--sanitize" ]]; then

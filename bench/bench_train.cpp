@@ -82,10 +82,16 @@ int main(int argc, char** argv) {
   const models::ModelPreset preset = models::load_model_preset(preset_path);
   const bool point_net = net == "hold" || net == "push";
   if (batch <= 0) batch = point_net ? 4 : 2;
-  const models::ModelConfig& cfg = net == "hold"          ? preset.hold
-                                   : net == "push"        ? preset.push
-                                   : net == "aggregation" ? preset.aggregation
-                                                          : preset.joint;
+  models::ModelConfig cfg = net == "hold"          ? preset.hold
+                            : net == "push"        ? preset.push
+                            : net == "aggregation" ? preset.aggregation
+                                                   : preset.joint;
+  // The PyTorch reference has the paper's flow head ([N, 3], plain MSE): benchmark the same head, whatever the
+  // preset ships (cpu-small's score_flow adds one output channel and a BCE).
+  if (net == "push") cfg.push_head = models::PushHead::Flow;
+  // Likewise the volume nets: the reference is the dense U-Net on random dense volumes, so the dense backend here
+  // (the sparse one on every site of a dense input is its worst case; `bench.sh sparse` times it on real volumes).
+  cfg.unet.backend = models::Backend::Dense;
   nn::Rng rng(1);
   std::shared_ptr<models::Net> model = models::build_model(cfg, rng);
   nn::AdamW opt(model->named_parameters(), nn::AdamOptions{});

@@ -53,7 +53,13 @@ TEST(Cli, InfoReportsThreadsAndSimd) {
   const Result r = run("info");
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.output.find("openmp_max_threads"), std::string::npos) << r.output;
+  // sfa and this test are built with the same flags: release where NDEBUG is set, debug otherwise (the sanitizer
+  // build, -O1 -g, keeps its asserts).
+#ifdef NDEBUG
   EXPECT_NE(r.output.find("build release"), std::string::npos) << r.output;
+#else
+  EXPECT_NE(r.output.find("build debug"), std::string::npos) << r.output;
+#endif
 }
 
 // Issue 14: every failure is one line "sfa: error: <what>" and a non-zero exit, never a hang or an abort.

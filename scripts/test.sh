@@ -15,8 +15,12 @@
 #   test_datagen_episodes (19; its libraries dataset + episodes 987 s + 79 s, test files 590 s, run 29 s),
 #   test_models (43; libraries 465 s, run 242 s, the slowest: Nets.AggregationNetOverfitsFourVolumes 99 s).
 #   test_train (31 of 32; library 184 s, run 219 s; TrainerTest.CommandReportsBadInput needs the sanitized sfa).
-#   not yet run under it: test_infer, test_cli and the 5 tests above that call sfa: sfa_infer and app/ (32 files)
-#   did not finish building in the session.
+#   At 2cc2b7d (2026-12-15 15:10-15:30, quiet machine, -j2: `cmake --build build-sanitize --clean-first --target
+#   sfa test_infer test_cli test_datagen_procedural test_datagen_render test_train` 712 s): test_infer (64 tests,
+#   92 s), test_cli (8; 11 s; Cli.InfoReportsThreadsAndSimd expected "build release" — a test fix, now checked
+#   against NDEBUG), and the 5 tests above that call sfa (ObjectsCli x3, Inspect.CommandWrites...,
+#   TrainerTest.CommandReportsBadInput): clean, no sanitizer report. So every suite has run clean, suite by suite
+#   across defaef0..2cc2b7d; one whole `scripts/test.sh --sanitize` at a single commit is still to be run.
 #   (the sim/render/episodes/models test files and the dataset/episodes/models/train libraries were compiled by
 #   hand, one translation unit per suite or library with CMake's flags, to cut header parsing on the starved cores.)
 #   Stale objects are a trap here: after a rebase, make rebuilt too little (an interrupted build leaves

@@ -34,6 +34,14 @@ std::vector<int32_t> dense_labels(const datagen::dataset::SparseVolume& s, int64
   return out;
 }
 
+// The rows of the observation whose link belongs to the base (no movable joint above it).
+std::vector<int> base_rows(const std::vector<int>& owner, const datagen::Observation& obs) {
+  std::vector<int> rows;
+  for (int i = 0; i < obs.num_points; ++i)
+    if (owner[obs.link[i]] < 0) rows.push_back(i);
+  return rows;
+}
+
 // GT-Act: push a not-yet-discovered part (all parts once every one is discovered) where it turns most easily —
 // the visible point farthest from a revolute axis, along the tangent of the rotation (any point along the axis
 // for a prismatic one) — towards the farther limit; hold a visible point of the base.
@@ -47,9 +55,7 @@ bool oracle_action(const datagen::ArticulatedObject& obj, const std::vector<int>
   for (size_t i = candidates.size(); i > 1; --i) std::swap(candidates[i - 1], candidates[rng.randint(i)]);
   const int n = obs.num_points;
   auto point = [&](int i) { return Eigen::Vector3f(obs.points[9 * i], obs.points[9 * i + 1], obs.points[9 * i + 2]); };
-  std::vector<int> base_points;
-  for (int i = 0; i < n; ++i)
-    if (owner[obs.link[i]] < 0) base_points.push_back(i);
+  const std::vector<int> base_points = base_rows(owner, obs);
   for (int j : candidates) {
     const datagen::Joint& joint = obj.joints[j];
     const datagen::WorldAxis wa = datagen::joint_axis_world(obj, poses, j);
@@ -247,9 +253,7 @@ EpisodeResult run_episode(const datagen::ArticulatedObject& obj, const Inference
       case ActionPolicy::Learned: {
         int hold = -1;
         if (opt.oracle_hold) {
-          std::vector<int> base;
-          for (int i = 0; i < obs.num_points; ++i)
-            if (owner[obs.link[i]] < 0) base.push_back(i);
+          const std::vector<int> base = base_rows(owner, obs);
           if (!base.empty()) hold = base[rng.randint(base.size())];
         }
         a = pipe.next_action(hold);

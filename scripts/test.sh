@@ -3,31 +3,18 @@
 #   scripts/test.sh [ctest args]             Release build in build/
 #   scripts/test.sh --sanitize [ctest args]  ASan + UBSan build in build-sanitize/ (-O1 -g), whole suite; any
 #                                            sanitizer report fails its test (halt_on_error, no UB recovery)
-# Sanitizer status (issue 14, 2026-12-15, commit defaef0, on the shared 2-core dev machine, -j1 at nice 19 beside
-# the lead's trainings and evals: at load 5-6.5 a compile got 2-3% of a core, so these are wall-clock times):
-#   clean: test_core (16 tests), test_tensor (72, 31 s), test_nn_core (37, 6 s; its checkpoint mutation test found
-#   HDF5's wild free on a damaged dense group, now avoided in core::h5::child_names), test_datagen_objects and
-#   test_datagen_dataset (the earlier run; LSan suppressions for HDF5's error-path leaks in scripts/lsan.supp);
-#   test_nn_conv (29 tests, built in 112 s, run 4 s), test_nn_point (26; 37 s, 1 s), test_nn_sparse (16; 20 s, 1 s),
-#   test_datagen_procedural (9 run, its 3 ObjectsCli tests skip without the sanitized sfa; 19 min with its three
-#   libraries, run 33 s), test_datagen_sim (12; test files as one unit 102 s, run 7 s), test_datagen_render (24 of
-#   25; 206 s, run 138 s; Inspect.CommandWrites... needs the sanitized sfa binary),
-#   test_datagen_episodes (19; its libraries dataset + episodes 987 s + 79 s, test files 590 s, run 29 s),
-#   test_models (43; libraries 465 s, run 242 s, the slowest: Nets.AggregationNetOverfitsFourVolumes 99 s).
-#   test_train (31 of 32; library 184 s, run 219 s; TrainerTest.CommandReportsBadInput needs the sanitized sfa).
-#   At 2cc2b7d (2026-12-15 15:10-15:30, quiet machine, -j2: `cmake --build build-sanitize --clean-first --target
-#   sfa test_infer test_cli test_datagen_procedural test_datagen_render test_train` 712 s): test_infer (64 tests,
-#   92 s), test_cli (8; 11 s; Cli.InfoReportsThreadsAndSimd expected "build release" — a test fix, now checked
-#   against NDEBUG), and the 5 tests above that call sfa (ObjectsCli x3, Inspect.CommandWrites...,
-#   TrainerTest.CommandReportsBadInput): clean, no sanitizer report. So every suite has run clean, suite by suite
-#   across defaef0..2cc2b7d; one whole `scripts/test.sh --sanitize` at a single commit is still to be run.
-#   (the sim/render/episodes/models test files and the dataset/episodes/models/train libraries were compiled by
-#   hand, one translation unit per suite or library with CMake's flags, to cut header parsing on the starved cores.)
-#   Stale objects are a trap here: after a rebase, make rebuilt too little (an interrupted build leaves
-#   compiler_depend.make without header dependencies), and objects built before 56b226c / ModelConfig's push_head
-#   crashed test_datagen_episodes (in gtest's printer) and test_models (~JointNet) with layout mismatches between
-#   old objects and new headers, not code defects: both ran clean once their libraries were rebuilt. Rebuild with
-#   `cmake --build build-sanitize --clean-first` after a rebase that changes headers.
+# Sanitizer status (issue 14): the whole suite ran clean at d36f958 (2026-12-15, quiet 2-core machine):
+#   `SFA_JOBS=2 scripts/test.sh --sanitize` from an empty build-sanitize/ (ccache warm from earlier sanitizer
+#   builds): 480 tests, 479 passed, 1 skipped by design (DatagenJobChild.RunFromEnvironment, the child half of a
+#   kill-and-resume test), no ASan/UBSan/LSan report; 454.6 s of tests, 18 min 59 s in all (about 11 min of build).
+#   A cold build (no ccache) of the sanitized tree takes much longer: 712 s for 6 targets alone at 2cc2b7d.
+#   The slowest under the sanitizers: Overfit.AggregationNetLearnsFourSamples 184 s, TrainerTest.SameSeed... 48 s.
+#   LSan suppressions for HDF5's error-path leaks: scripts/lsan.supp. Earlier, suite by suite (defaef0..2cc2b7d),
+#   the checkpoint mutation test found HDF5's wild free on a damaged dense group, now avoided in
+#   core::h5::child_names.
+#   Stale objects are a trap: after a rebase that changes headers, an interrupted build can leave too little
+#   rebuilt (layout mismatches between old objects and new headers crash tests in ways that are not code defects).
+#   Rebuild with `cmake --build build-sanitize --clean-first` then.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--sanitize" ]]; then

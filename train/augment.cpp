@@ -33,7 +33,9 @@ PointAugment draw_point_augment(const AugmentConfig& config, bool enabled, nn::R
   if (!enabled) return a;
   // Every draw happens whatever the settings, so turning one option off does not change the others' values.
   const double angle = rng.uniform(0.0, 2.0 * M_PI);
-  a.angle = config.rotate_z ? angle : 0.0;
+  const double max_rad = config.rotate_z_max_deg * M_PI / 180.0;
+  // 180: the draw itself (the shipped weights' sequence); below, the same draw mapped onto [-max, max].
+  a.angle = !config.rotate_z ? 0.0 : config.rotate_z_max_deg >= 180 ? angle : (angle / M_PI - 1.0) * max_rad;
   a.jitter = config.jitter;
   a.color = draw_color(config.color_jitter, rng);
   return a;
@@ -43,7 +45,9 @@ VolumeAugment draw_volume_augment(const AugmentConfig& config, bool enabled, nn:
   VolumeAugment a;
   if (!enabled) return a;
   const int turns = static_cast<int>(rng.randint(4));
-  a.quarter_turns = config.rotate_z ? turns : 0;
+  // Turns 1 and 3 are +90 and -90 degrees, 2 is 180; those beyond the largest turn allowed become 0.
+  const double turn_deg = turns == 3 ? 90.0 : 90.0 * turns;
+  a.quarter_turns = config.rotate_z && turn_deg <= config.rotate_z_max_deg ? turns : 0;
   a.color = draw_color(config.color_jitter, rng);
   return a;
 }

@@ -110,6 +110,9 @@ void parse_schedule(core::YamlSection& s, ScheduleConfig& schedule) {
 void parse_augment(core::YamlSection& s, AugmentConfig& augment) {
   core::YamlSection o = s.child("augment");
   o.get("rotate_z", augment.rotate_z);
+  o.get("rotate_z_max_deg", augment.rotate_z_max_deg);
+  if (!(augment.rotate_z_max_deg >= 0 && augment.rotate_z_max_deg <= 180))
+    o.fail("rotate_z_max_deg", "must be in [0, 180] degrees");
   o.get("jitter", augment.jitter);
   non_negative(o, "jitter", augment.jitter);
   o.get("color_jitter", augment.color_jitter);

@@ -114,6 +114,7 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     b->push_flow = Tensor::from_vector(t.push_flow, {N, 3});
     b->push_reversible = Tensor::from_vector(t.push_reversible, {N});
     b->hold_epsilon = reader.header().hold_epsilon;
+    for (const SampleRef& r : refs) b->steps.push_back(r.step);
     return b;
   }
 

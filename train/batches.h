@@ -40,6 +40,7 @@ struct ActionBatch : Batch {
   Tensor flow_move, flow_all;     // [N, 3] the move's and every undiscovered part's drawn flow, for the metrics
   Tensor push_flow, push_reversible;  // [N, 3], [N]: the canonical target, for the metrics
   double hold_epsilon = 0;        // the dataset's |flow| threshold of "moves"
+  std::vector<int> steps;         // [B] the observation index t of each sample (0 = the episode's initial state)
 };
 
 struct AggregationBatch : Batch {

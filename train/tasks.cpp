@@ -44,7 +44,8 @@ class ActionTask : public TrainTask {
   }
   std::vector<std::string> metric_names() const override {
     return {"hold_topk_precision", "push_angle_deg",       "push_on_moving",      "push_angle_all_deg",
-            "push_on_undiscovered", "push_angle_canonical_deg", "push_on_movable"};
+            "push_on_undiscovered", "push_angle_canonical_deg", "push_on_movable",
+            "push_on_movable_t0",   "push_angle_canonical_t0_deg"};
   }
   std::vector<Tensor> losses(const Batch& batch) override {
     const ActionBatch& b = as<ActionBatch>(batch, "action");
@@ -77,6 +78,7 @@ class ActionTask : public TrainTask {
     const float* canonical = b.push_flow.data<float>();
     const float* reversible = b.push_reversible.data<float>();
     int64_t begin = 0;
+    size_t sample = 0;
     for (int64_t end : b.hold_input.offsets) {
       const int64_t n = end - begin;
       table.add("hold_topk_precision",
@@ -97,6 +99,13 @@ class ActionTask : public TrainTask {
           best_push(flow + 3 * begin, canonical + 3 * begin, n, b.hold_epsilon, reversible + begin, ps);
       table.add("push_angle_canonical_deg", c.angle_deg);
       table.add("push_on_movable", c.on_moving_point ? 1.0 : 0.0);
+      // The same at t = 0 alone: the initial (closed) state, which the loop faces at every step until a push
+      // moves something — the later steps show parts the generator has already opened (docs/training.md).
+      if (sample < b.steps.size() && b.steps[sample] == 0) {
+        table.add("push_angle_canonical_t0_deg", c.angle_deg);
+        table.add("push_on_movable_t0", c.on_moving_point ? 1.0 : 0.0);
+      }
+      ++sample;
       begin = end;
     }
   }

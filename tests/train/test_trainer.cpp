@@ -2,6 +2,8 @@
 // losses), resume after an interruption = no interruption, the loss falls, the run folder's files, and the
 // `sfa train` command's errors.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <unistd.h>
 
 #include <cstdio>
@@ -197,6 +199,14 @@ TEST_F(TrainerTest, ActionTrainerRunsAndLogsItsMetrics) {
   EXPECT_GE(v["hold_topk_precision"], 0.0);
   EXPECT_LE(v["hold_topk_precision"], 1.0);
   ASSERT_TRUE(v.count("push_angle_deg"));
+  // The t = 0 figures are over the 2 initial-state samples of the 2 validation episodes: a multiple of 1/2, and
+  // the other 2 samples (t = 1) make up the mean over all 4.
+  ASSERT_TRUE(v.count("push_on_movable_t0") && v.count("push_angle_canonical_t0_deg"));
+  const double t0 = v["push_on_movable_t0"], t1 = 2 * v["push_on_movable"] - t0;
+  EXPECT_NEAR(t0 * 2, std::round(t0 * 2), 1e-9);
+  EXPECT_NEAR(t1 * 2, std::round(t1 * 2), 1e-9);
+  EXPECT_GE(t1, -1e-9);
+  EXPECT_LE(t1, 1 + 1e-9);
   EXPECT_TRUE(fs::is_regular_file(root_ / "action" / "hold.h5"));
   EXPECT_TRUE(fs::is_regular_file(root_ / "action" / "push.h5"));
   EXPECT_NO_THROW(models::load_model_as<models::HoldNet>((root_ / "action_weights" / "hold.h5").string()));

@@ -18,7 +18,8 @@ schedule:
   kind: cosine                    # constant | cosine | step (per epoch)
   min_lr: 0.00001
 augment:
-  rotate_z: true                  # any angle about Z for points
+  rotate_z: true                  # a turn about Z for points, at most rotate_z_max_deg either way
+  rotate_z_max_deg: 30            # keep the front (+x): a closed door then differs from the back (docs/training.md)
   jitter: 0.005                   # xyz noise std
   color_jitter: 0.05
 action:

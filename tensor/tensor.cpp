@@ -1,13 +1,20 @@
 #include "tensor/tensor.h"
 
+#include <sys/mman.h>
+
+#include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <list>
 #include <mutex>
 #include <sstream>
 #include <unordered_map>
 
 #include "tensor/autograd.h"
 #include "tensor/parallel.h"
+#include "tensor/storage_bytes.h"
 
 namespace sfa {
 
@@ -20,10 +27,25 @@ const char* dtype_name(DType d) {
 }
 size_t dtype_size(DType d) { return d == DType::F32 ? 4 : 8; }
 
-// A caching allocator for large buffers. Training repeats the same shapes every step, and a fresh multi-MB buffer
-// from the system costs a page fault per 4 KB on first touch (measured ~20% of a Point Transformer block's time);
-// freed buffers are kept by exact (page-rounded) size and handed out again. Small buffers go straight to malloc.
-// The cache is bounded (SFA_ALLOC_CACHE_MB, default 2048); beyond it buffers are returned to the system.
+namespace {
+// Storage bytes alive now, the most since reset_storage_peak(), and the most ever (bounds the cache below).
+std::atomic<int64_t> g_live_bytes{0}, g_peak_bytes{0}, g_high_water{0};
+void raise_to(std::atomic<int64_t>& a, int64_t v) {
+  int64_t cur = a.load(std::memory_order_relaxed);
+  while (v > cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+  }
+}
+}  // namespace
+
+// A caching allocator for large buffers. Training repeats similar shapes every step, and a fresh multi-MB buffer
+// from the system costs a page fault per 4 KB on first touch (measured ~20% of a Point Transformer block's time):
+// freed buffers are kept and handed out again. Large buffers are mapped and unmapped directly (mmap), never taken
+// from malloc's heap: a sparse net's buffers change size every step, and in glibc's heap those sizes left free
+// holes no later request fitted (the paper aggregation trainer's heap grew ~100 MB a step to 15.8 GB with only
+// ~0.8 GB of tensors alive; models/README.md). Sizes are rounded up to one of 8 classes per power of two (≤ 12.5 %
+// slack) so a buffer serves the next step's slightly different size. The cache holds at most the most tensor bytes
+// ever alive at once and at most SFA_ALLOC_CACHE_MB (default 2048); beyond that the least recently freed buffers
+// are unmapped. Small buffers go straight to malloc.
 namespace {
 class BufferCache {
  public:
@@ -33,58 +55,89 @@ class BufferCache {
   }
   void* allocate(size_t bytes) {
     if (bytes < kMinCached) return aligned(bytes);
-    const size_t key = round(bytes);
+    const size_t key = size_class(bytes);
     {
       std::lock_guard<std::mutex> lock(mutex_);
       auto it = free_.find(key);
       if (it != free_.end() && !it->second.empty()) {
-        void* p = it->second.back();
+        auto entry = it->second.back();  // the most recently freed of this class: its pages are likeliest warm
         it->second.pop_back();
+        void* p = entry->p;
+        lru_.erase(entry);
         cached_ -= key;
         return p;
       }
     }
-    void* p = aligned(key);
+    void* p = map(key);
     if (!p) {  // out of memory: drop the cache and try once more
-      release_all();
-      p = aligned(key);
+      trim(0);
+      p = map(key);
     }
     return p;
   }
   void release(void* p, size_t bytes) {
     if (!p) return;
     if (bytes < kMinCached) return std::free(p);
-    const size_t key = round(bytes);
+    const size_t key = size_class(bytes);
+    if (key > limit_) return unmap(p, key);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (cached_ + key <= limit_) {
-        free_[key].push_back(p);
-        cached_ += key;
-        return;
-      }
+      lru_.push_front({key, p});
+      free_[key].push_back(lru_.begin());
+      cached_ += key;
     }
-    std::free(p);
+    // More than the most ever alive at once can never be handed out again before it is trimmed anyway.
+    trim(std::min(limit_, static_cast<size_t>(g_high_water.load(std::memory_order_relaxed))));
+  }
+  int64_t cached() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return static_cast<int64_t>(cached_);
   }
 
  private:
+  struct Entry {
+    size_t key;
+    void* p;
+  };
+  using Lru = std::list<Entry>;  // front = the most recently freed
   static constexpr size_t kMinCached = size_t(1) << 16;
   BufferCache() {
     if (const char* env = std::getenv("SFA_ALLOC_CACHE_MB")) limit_ = size_t(std::strtoull(env, nullptr, 10)) << 20;
   }
-  static size_t round(size_t bytes) { return (bytes + 4095) / 4096 * 4096; }
+  // The smallest multiple of 2^(⌊log2 bytes⌋ − 3) and of the page size that holds `bytes`.
+  static size_t size_class(size_t bytes) {
+    const int top = 63 - __builtin_clzll(static_cast<unsigned long long>(bytes));
+    const size_t step = std::max<size_t>(size_t(1) << (top - 3), 4096);
+    return (bytes + step - 1) / step * step;
+  }
   static void* aligned(size_t bytes) {
     const size_t rounded = (bytes + 63) / 64 * 64;  // aligned_alloc wants a multiple of the alignment, > 0
     return std::aligned_alloc(64, rounded > 0 ? rounded : 64);
   }
-  void release_all() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& [k, v] : free_)
-      for (void* p : v) std::free(p);
-    free_.clear();
-    cached_ = 0;
+  static void* map(size_t bytes) {  // page aligned, so 64-byte aligned
+    void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    return p == MAP_FAILED ? nullptr : p;
+  }
+  static void unmap(void* p, size_t bytes) { munmap(p, bytes); }
+  // Unmaps the least recently freed buffers until at most `limit` bytes are cached.
+  void trim(size_t limit) {
+    std::vector<Entry> drop;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      while (cached_ > limit) {
+        const Entry e = lru_.back();
+        auto& same = free_[e.key];  // its oldest entry is e: entries of a class are pushed in freeing order
+        same.pop_front();
+        lru_.pop_back();
+        cached_ -= e.key;
+        drop.push_back(e);
+      }
+    }
+    for (const Entry& e : drop) unmap(e.p, e.key);
   }
   std::mutex mutex_;
-  std::unordered_map<size_t, std::vector<void*>> free_;
+  Lru lru_;
+  std::unordered_map<size_t, std::deque<Lru::iterator>> free_;
   size_t cached_ = 0, limit_ = size_t(2048) << 20;
 };
 }  // namespace
@@ -92,8 +145,24 @@ class BufferCache {
 Storage::Storage(size_t nbytes) : bytes(nbytes) {
   data = BufferCache::instance().allocate(nbytes);
   if (!data) throw std::bad_alloc();
+  const int64_t live = g_live_bytes.fetch_add(static_cast<int64_t>(bytes), std::memory_order_relaxed) +
+                       static_cast<int64_t>(bytes);
+  raise_to(g_peak_bytes, live);
+  raise_to(g_high_water, live);
 }
-Storage::~Storage() { BufferCache::instance().release(data, bytes); }
+Storage::~Storage() {
+  BufferCache::instance().release(data, bytes);
+  g_live_bytes.fetch_sub(static_cast<int64_t>(bytes), std::memory_order_relaxed);
+}
+
+StorageBytes storage_bytes() {
+  StorageBytes b;
+  b.live = g_live_bytes.load(std::memory_order_relaxed);
+  b.peak = g_peak_bytes.load(std::memory_order_relaxed);
+  b.cached = BufferCache::instance().cached();
+  return b;
+}
+void reset_storage_peak() { g_peak_bytes.store(g_live_bytes.load(std::memory_order_relaxed), std::memory_order_relaxed); }
 
 void check_defined(const char* op, const Tensor& t) {
   if (!t.defined()) throw std::invalid_argument(std::string(op) + ": undefined tensor");

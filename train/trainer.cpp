@@ -2,8 +2,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +22,7 @@
 #include "nn/optim.h"
 #include "nn/schedule.h"
 #include "tensor/autograd.h"
+#include "tensor/storage_bytes.h"
 #include "train/loader.h"
 #include "train/plot.h"
 #include "train/progress.h"
@@ -236,6 +243,22 @@ RunSetup validate_run(const TrainOptions& o) {
   return s;
 }
 
+// SFA_MEM_TRACE=1: one stderr line per step with the tensor bytes alive after it, the step's peak, the allocator's
+// cache and malloc's heap (train/README.md, "Memory"). Values in MiB.
+void trace_memory(int64_t step) {
+  const StorageBytes m = storage_bytes();
+  std::fprintf(stderr, "mem step %lld: tensors %lld, step peak %lld, cache %lld", static_cast<long long>(step),
+               static_cast<long long>(m.live >> 20), static_cast<long long>(m.peak >> 20),
+               static_cast<long long>(m.cached >> 20));
+#ifdef __GLIBC__
+  const struct mallinfo2 mi = mallinfo2();
+  std::fprintf(stderr, ", malloc heap %zu (in use %zu), malloc mmap %zu", mi.arena >> 20, mi.uordblks >> 20,
+               mi.hblkhd >> 20);
+#endif
+  std::fprintf(stderr, "\n");
+  reset_storage_peak();
+}
+
 // One run after validation: the nets, optimizer, schedule, log and progress bar, and steps 2-4 (trainer.h).
 class TrainingRun {
  public:
@@ -266,6 +289,7 @@ class TrainingRun {
   std::unique_ptr<ProgressBar> bar_;
   TrainResult result_;
   int64_t step_ = 0, validated_ = 0;
+  const bool mem_trace_ = std::getenv("SFA_MEM_TRACE") != nullptr;
 };
 
 TrainingRun::TrainingRun(const TrainOptions& o, RunSetup setup)
@@ -329,6 +353,7 @@ bool TrainingRun::train_epoch(int64_t epoch) {
                      cfg_.prefetch);
   while (std::unique_ptr<Batch> batch = loader.next()) {
     train_step(*batch, epoch);
+    if (mem_trace_) trace_memory(step_);
     const bool stop_now = o_.stop_after_steps > 0 && step_ >= o_.stop_after_steps;
     if (step_ % cfg_.checkpoint_every == 0 || stop_now) checkpoint();
     if (stop_now) return false;

@@ -13,6 +13,7 @@
 #include "nn/optim.h"
 #include "tensor/autograd.h"
 #include "tensor/ops.h"
+#include "tensor/storage_bytes.h"
 #include "tests/common/op_check.h"
 #include "tests/nn_point/module_dtype.h"
 
@@ -175,6 +176,33 @@ TEST(SparseVolumeNets, JointNetOverfitsOnItsSites) {
     adam.step();
   }
   EXPECT_LE(last, 0.1 * first) << "first " << first;
+}
+
+// A training step must give back every tensor it allocates (graph, kernel maps' tensors, activations): after the
+// first step (which creates the gradients and Adam's moments) the live storage bytes return to the same value
+// after every step, whatever the number of sites.
+TEST(SparseVolumeNets, TrainingStepGivesBackItsTensors) {
+  nn::Rng rng(11);
+  AggregationNet net(sparse_config(NetKind::Aggregation), rng);
+  net.train();
+  nn::AdamW adam(net.named_parameters(), nn::AdamOptions{1e-3});
+  nn::CrossEntropyOptions o;
+  o.weight = Tensor::from_vector(std::vector<float>{0.05f, 1, 1, 1, 1, 1, 1}, {7});
+  int64_t after_first = -1;
+  for (unsigned step = 0; step < 4; ++step) {
+    {
+      const Tensor x = random_volumes(20 + step, 2, kAggregationInputChannels, {7, 14});
+      std::vector<int64_t> labels(2 * 512);
+      for (size_t e = 0; e < labels.size(); ++e) labels[e] = static_cast<int64_t>((e * 7 + step) % 7);
+      const Tensor target = Tensor::from_vector(labels, {2, 8, 8, 8});
+      adam.zero_grad();
+      Tensor loss = nn::cross_entropy(net.forward(x), target, o);
+      loss.backward();
+      adam.step();
+    }
+    if (step == 0) after_first = storage_bytes().live;
+    EXPECT_EQ(storage_bytes().live, after_first) << "step " << step;
+  }
 }
 
 TEST(SparseVolumeNets, CheckpointRecordsTheBackend) {

@@ -41,8 +41,8 @@ void raise_to(std::atomic<int64_t>& a, int64_t v) {
 // from the system costs a page fault per 4 KB on first touch (measured ~20% of a Point Transformer block's time):
 // freed buffers are kept and handed out again. Large buffers are mapped and unmapped directly (mmap), never taken
 // from malloc's heap: a sparse net's buffers change size every step, and in glibc's heap those sizes left free
-// holes no later request fitted (the paper aggregation trainer's heap grew ~100 MB a step to 15.8 GB with only
-// ~0.8 GB of tensors alive; models/README.md). Sizes are rounded up to one of 8 classes per power of two (≤ 12.5 %
+// holes no later request fitted (the paper aggregation trainer's RSS grew to 15.8 GB in 300 steps with under
+// 0.9 GB of tensors alive; models/README.md). Sizes are rounded up to one of 8 classes per power of two (≤ 12.5 %
 // slack) so a buffer serves the next step's slightly different size. The cache holds at most the most tensor bytes
 // ever alive at once and at most SFA_ALLOC_CACHE_MB (default 2048); beyond that the least recently freed buffers
 // are unmapped. Small buffers go straight to malloc.

@@ -114,11 +114,17 @@ class BufferCache {
     const size_t rounded = (bytes + 63) / 64 * 64;  // aligned_alloc wants a multiple of the alignment, > 0
     return std::aligned_alloc(64, rounded > 0 ? rounded : 64);
   }
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer large buffers come from its malloc, so it checks them (it does not see into mmap).
+  static void* map(size_t bytes) { return aligned(bytes); }
+  static void unmap(void* p, size_t) { std::free(p); }
+#else
   static void* map(size_t bytes) {  // page aligned, so 64-byte aligned
     void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     return p == MAP_FAILED ? nullptr : p;
   }
   static void unmap(void* p, size_t bytes) { munmap(p, bytes); }
+#endif
   // Unmaps the least recently freed buffers until at most `limit` bytes are cached.
   void trim(size_t limit) {
     std::vector<Entry> drop;

@@ -60,7 +60,7 @@ TEST(StorageBytes, SlightlyDifferentSizesReuseOneCachedBuffer) {
   EXPECT_EQ(storage_bytes().cached, cached);
 }
 
-#ifdef __GLIBC__
+#if defined(__GLIBC__) && !defined(__SANITIZE_ADDRESS__)  // under ASan they come from its malloc, to be checked
 // Large buffers are mapped directly: their holes can never fragment malloc's heap.
 TEST(StorageBytes, LargeBuffersBypassMalloc) {
   const struct mallinfo2 before = mallinfo2();

@@ -7,6 +7,8 @@
 #   `SFA_JOBS=2 scripts/test.sh --sanitize` from an empty build-sanitize/ (ccache warm from earlier sanitizer
 #   builds): 480 tests, 479 passed, 1 skipped by design (DatagenJobChild.RunFromEnvironment, the child half of a
 #   kill-and-resume test), no ASan/UBSan/LSan report; 454.6 s of tests, 18 min 59 s in all (about 11 min of build).
+#   Again at 5ed5d19 (the mmap buffer cache; under ASan large buffers come from malloc so they stay checked),
+#   incremental build-sanitize/: 488 tests, 487 passed, the same 1 skipped, no report; 247.9 s of tests, 6 min 11 s.
 #   A cold build (no ccache) of the sanitized tree takes much longer: 712 s for 6 targets alone at 2cc2b7d.
 #   The slowest under the sanitizers: Overfit.AggregationNetLearnsFourSamples 184 s, TrainerTest.SameSeed... 48 s.
 #   LSan suppressions for HDF5's error-path leaks: scripts/lsan.supp. Earlier, suite by suite (defaef0..2cc2b7d),

@@ -35,7 +35,8 @@ struct AugmentConfig {
   bool rotate_z = true;       // points: a uniform angle about Z; volumes: a multiple of 90 degrees (grid stays exact)
   // The largest turn drawn, in degrees: points get a uniform angle in [-max, max], volumes the quarter turns within
   // it. 180 = any angle. Below 180 the nets keep which side of the object faces +x (the front of the procedural
-  // categories and of the real front-opening objects checked, docs/training.md): a closed door then differs from the back.
+  // categories and of the real front-opening objects checked, docs/training.md): a closed door then differs from
+  // the back.
   double rotate_z_max_deg = 180;
   double jitter = 0.005;      // std of Gaussian noise on point xyz (labels and flow unchanged)
   double color_jitter = 0.05; // per sample: rgb * (1 + u) + w, u, w ~ U(-c, c) per channel, clamped to [0, 1]

@@ -20,6 +20,8 @@ void add_eval_command(CLI::App& app) {
   auto job = std::make_shared<infer::EvalJob>();
   auto weights = std::make_shared<std::string>();
   auto methods = std::make_shared<std::string>();
+  auto readout = std::make_shared<std::string>(infer::joint_readout_name(job->joint_readout));
+  auto moved_part = std::make_shared<std::string>(infer::moved_part_name(job->moved_part));
   for (const std::string& m : infer::eval_default_methods()) *methods += (methods->empty() ? "" : ",") + m;
   cmd->add_option("--objects", job->objects,
                   "procedural:unseen (the 7 held-out categories) | procedural:train (new instances of the 10 "
@@ -46,17 +48,27 @@ void add_eval_command(CLI::App& app) {
                   "draw-hold = hold the top-k candidate farthest from the push / a uniform draw of them; gt-hold = a "
                   "diagnostic: hold a random base point, push with the learned net)")
       ->capture_default_str();
+  cmd->add_option("--joint-readout", *readout,
+                  "joint read-out of the learned perception: net | geometric | hybrid (docs/infer.md)")
+      ->capture_default_str();
+  cmd->add_option("--moved-part", *moved_part,
+                  "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "
+                  "net's part stayed; docs/infer.md)")
+      ->capture_default_str();
   cmd->add_option("--threads", job->threads, "objects evaluated in parallel (0: OpenMP default)")
       ->capture_default_str()
       ->check(whole_number_range(0, 1024));
   cmd->add_flag("--quiet", [job](int64_t) { job->progress = false; }, "no progress lines");
-  cmd->callback([job, weights, methods] {
+  cmd->callback([job, weights, methods, readout, moved_part] {
     job->methods = infer::parse_eval_methods(*methods);
+    job->joint_readout = infer::parse_joint_readout(*readout);
+    job->moved_part = infer::parse_moved_part(*moved_part);
     job->weights_dir = weights->empty() ? infer::default_weights_dir() : std::filesystem::path(*weights);
     std::ostringstream line;  // the options as they took effect, for the report
     line << "sfa eval --objects " << job->objects << " --count " << job->count << " --weights "
          << job->weights_dir.string() << " --steps " << job->steps << " --seed " << job->seed << " --out "
-         << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads;
+         << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads << " --joint-readout " << *readout
+         << " --moved-part " << *moved_part;
     if (!job->datagen_config.empty()) line << " --datagen-config " << job->datagen_config.string();
     job->command_line = line.str();
     const infer::EvalSummary s = infer::run_eval_job(*job);

@@ -62,7 +62,9 @@ std::string job_text(const EvalJob& job) {
   std::ostringstream s;
   // Not the count: object i is the same for every count, so a larger --count extends a finished run.
   s << "objects: " << job.objects << "\nseed: " << job.seed << "\nsteps: " << job.steps
-    << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string() << "\n";
+    << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string()
+    << "\njoint_readout: " << joint_readout_name(job.joint_readout) << "\nmoved_part: " << moved_part_name(job.moved_part)
+    << "\n";
   return s.str();
 }
 
@@ -114,6 +116,8 @@ EvalSummary run_eval_job(const EvalJob& job) {
                        base);
   base.steps = job.steps;
   base.quiet = true;
+  base.pipeline.perception.joint_readout = job.joint_readout;
+  base.pipeline.perception.moved_part = job.moved_part;
 
   fs::create_directories(job.out_dir);
   const fs::path job_file = job.out_dir / "job.json";

@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "infer/learned_perception.h"
+
 namespace sfa::infer {
 
 // The methods of docs/eval.md, in report order.
@@ -32,6 +34,8 @@ struct EvalJob {
   int steps = 5;                         // T
   uint64_t seed = 0;
   std::vector<std::string> methods;      // empty = all
+  JointReadout joint_readout = LearnedPerceptionConfig{}.joint_readout;  // of the learned perception's methods
+  MovedPart moved_part = LearnedPerceptionConfig{}.moved_part;
   int threads = 0;                       // 0: OpenMP default
   bool progress = true;
   std::string command_line;              // printed into the report

@@ -216,6 +216,65 @@ Eigen::Matrix4d align_icp(const CloudPtr& source, const CloudPtr& target, const 
   return icp.getFinalTransformation().template cast<double>();
 }
 
+// The points of P_{t-1} in voxels vacated at t and of P_t in voxels newly occupied at t (step 2).
+struct Change {
+  std::vector<OrientedPoint> vacated, arrived;
+};
+Change change_points(const std::vector<OrientedPoint>& p_prev, const std::vector<OrientedPoint>& p_cur,
+                     const std::vector<char>& occ_prev, const std::vector<char>& occ_cur, const Grid& grid) {
+  Change c;
+  for (const auto& p : p_prev) {
+    const int64_t i = grid.index_of(p.position);
+    if (i >= 0 && occ_prev[i] && !occ_cur[i]) c.vacated.push_back(p);
+  }
+  for (const auto& p : p_cur) {
+    const int64_t i = grid.index_of(p.position);
+    if (i >= 0 && occ_cur[i] && !occ_prev[i]) c.arrived.push_back(p);
+  }
+  return c;
+}
+
+// Point-to-point ICP over translations alone: from `start`, each source point is paired with its nearest target
+// point within `max_distance` and the translation moves by the mean offset of the pairs.
+Eigen::Vector3d icp_translation(const std::vector<OrientedPoint>& source, const pcl::KdTreeFLANN<pcl::PointXYZ>& target,
+                                const std::vector<OrientedPoint>& target_points, const Eigen::Vector3d& start,
+                                double max_distance, int iterations) {
+  std::vector<int> index(1);
+  std::vector<float> sq(1);
+  Eigen::Vector3d t = start;
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    int pairs = 0;
+    for (const auto& p : source) {
+      const Eigen::Vector3f q = p.position + t.cast<float>();
+      if (target.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 &&
+          sq[0] <= max_distance * max_distance) {
+        offset += (target_points[index[0]].position - q).cast<double>();
+        ++pairs;
+      }
+    }
+    if (pairs == 0) break;
+    t += offset / pairs;
+    if (offset.norm() < 1e-6 * pairs) break;
+  }
+  return t;
+}
+
+// The share of `source` that translation `t` displaces by more than `voxel` onto `target` (within `voxel`): the
+// identity, which fits every static point, scores 0.
+double moved_onto_fraction(const std::vector<OrientedPoint>& source, const pcl::KdTreeFLANN<pcl::PointXYZ>& target,
+                           const Eigen::Vector3d& t, double voxel) {
+  if (source.empty() || t.norm() <= voxel) return 0;
+  std::vector<int> index(1);
+  std::vector<float> sq(1);
+  int hits = 0;
+  for (const auto& p : source) {
+    const Eigen::Vector3f q = p.position + t.cast<float>();
+    hits += target.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel;
+  }
+  return static_cast<double>(hits) / static_cast<double>(source.size());
+}
+
 }  // namespace
 
 RigidMotion icp_rigid_motion(const std::vector<OrientedPoint>& source, const std::vector<OrientedPoint>& target,
@@ -305,15 +364,7 @@ PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Fra
   };
 
   // 2. The points in the voxels whose occupancy changed; coarse candidates from many starts.
-  std::vector<OrientedPoint> vacated, arrived;
-  for (const auto& p : p_prev) {
-    const int64_t i = grid.index_of(p.position);
-    if (i >= 0 && occ_prev[i] && !occ_cur[i]) vacated.push_back(p);
-  }
-  for (const auto& p : p_cur) {
-    const int64_t i = grid.index_of(p.position);
-    if (i >= 0 && occ_cur[i] && !occ_prev[i]) arrived.push_back(p);
-  }
+  const auto [vacated, arrived] = change_points(p_prev, p_cur, occ_prev, occ_cur, grid);
   if (static_cast<int>(vacated.size()) < config_.min_moved_points ||
       static_cast<int>(arrived.size()) < config_.min_moved_points)
     return finish();
@@ -415,6 +466,66 @@ PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Fra
   out.has_joint = true;
   out.joint = joint_from_rigid_motion(motion, centre, config_.revolute_min_angle_deg);
   return finish();
+}
+
+std::optional<Translation> HeuristicPerception::translation_of_change(const Frame& prev, const Frame& cur) const {
+  const Grid grid(grid_);
+  const double voxel = grid.size;
+  const std::vector<OrientedPoint> p_prev = points_of(prev.points), p_cur = points_of(cur.points);
+  const auto [vacated, arrived] =
+      change_points(p_prev, p_cur, occupancy_of(prev.voxels, grid), occupancy_of(cur.voxels, grid), grid);
+  if (static_cast<int>(vacated.size()) < config_.min_moved_points ||
+      static_cast<int>(arrived.size()) < config_.min_moved_points)
+    return std::nullopt;
+  // Coarse: the vacated points onto the arrived ones from the centroid shift and from steps along the grid axes
+  // (a drawer's vacated front and its arrived sides have different centroids).
+  const std::vector<OrientedPoint> coarse_src = subsample(vacated, kCoarsePoints);
+  const std::vector<OrientedPoint> coarse_dst = subsample(arrived, kCoarsePoints);
+  pcl::KdTreeFLANN<pcl::PointXYZ> coarse_tree;
+  coarse_tree.setInputCloud(xyz_cloud(coarse_dst));
+  std::vector<Eigen::Vector3d> starts = {centroid(coarse_dst) - centroid(coarse_src)};
+  for (int axis = 0; axis < 3; ++axis)
+    for (double d : {-0.5, -0.3, -0.15, 0.15, 0.3, 0.5}) starts.push_back(d * Eigen::Vector3d::Unit(axis));
+  // Refine each on the region around the change (where the part also slid along itself), scored by the share of
+  // the region it carries onto P_t.
+  const std::vector<OrientedPoint> region_prev = within(p_prev, vacated, kRegionVoxels * voxel);
+  const std::vector<OrientedPoint> region_cur = within(p_cur, arrived, kRegionVoxels * voxel);
+  pcl::KdTreeFLANN<pcl::PointXYZ> region_tree;
+  region_tree.setInputCloud(xyz_cloud(region_cur));
+  double best_score = 0;
+  Eigen::Vector3d best = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& start : starts) {
+    const Eigen::Vector3d coarse = icp_translation(coarse_src, coarse_tree, coarse_dst, start, 8.0 * voxel,
+                                                   config_.icp_iterations);
+    const Eigen::Vector3d t = icp_translation(region_prev, region_tree, region_cur, coarse, 2.0 * voxel,
+                                              config_.icp_iterations);
+    const double score = moved_onto_fraction(region_prev, region_tree, t, voxel);
+    if (score > best_score) best_score = score, best = t;
+  }
+  if (best_score == 0 || best.norm() < config_.min_motion) return std::nullopt;
+  return Translation{best, best_score};
+}
+
+double HeuristicPerception::explained_fraction(const Frame& prev, const Frame& cur, const RigidMotion& motion) const {
+  const Grid grid(grid_);
+  const double voxel = grid.size;
+  const std::vector<OrientedPoint> p_prev = points_of(prev.points), p_cur = points_of(cur.points);
+  const auto [vacated, arrived] =
+      change_points(p_prev, p_cur, occupancy_of(prev.voxels, grid), occupancy_of(cur.voxels, grid), grid);
+  if (vacated.empty() || arrived.empty()) return 0;
+  const std::vector<OrientedPoint> region_prev = within(p_prev, vacated, kRegionVoxels * voxel);
+  const std::vector<OrientedPoint> region_cur = within(p_cur, arrived, kRegionVoxels * voxel);
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(xyz_cloud(region_cur));
+  std::vector<int> index(1);
+  std::vector<float> sq(1);
+  int hits = 0;
+  for (const auto& p : region_prev) {
+    const Eigen::Vector3f q = apply(motion, p.position);
+    if ((q - p.position).norm() <= voxel) continue;
+    hits += tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel;
+  }
+  return static_cast<double>(hits) / static_cast<double>(region_prev.size());
 }
 
 }  // namespace sfa::infer

@@ -16,6 +16,7 @@
 // (R, t) and every newly occupied voxel as base/undiscovered (label 1).
 #pragma once
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "infer/perception.h"
@@ -57,11 +58,27 @@ double inlier_fraction(const std::vector<OrientedPoint>& source, const std::vect
 StepJoint joint_from_rigid_motion(const RigidMotion& motion, const Eigen::Vector3d& centre,
                                   double revolute_min_angle_deg);
 
+// A translation-only registration of a step's change and its score (HeuristicPerception::explained_fraction).
+struct Translation {
+  Eigen::Vector3d translation;
+  double score = 0;
+};
+
 class HeuristicPerception final : public Perception {
  public:
   explicit HeuristicPerception(const models::VoxelGrid& grid, HeuristicConfig config = {});
   const char* name() const override { return "heuristic"; }
   PerceptionStep update(const Tensor& history_prev, const Frame& prev, const Frame& cur) override;
+
+  // The translation alone that best carries the changed surface of `prev` onto `cur` (a drawer, a sliding lid):
+  // translation-only ICP from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid axis, refined
+  // on the region around the change and scored by the share of that region it displaces by more than a voxel onto
+  // P_t (the identity scores 0). nullopt when too few points changed or no candidate moves any onto P_t.
+  std::optional<Translation> translation_of_change(const Frame& prev, const Frame& cur) const;
+
+  // The share of the region around the change (points of P_{t-1} within 3 voxels of the vacated ones) that
+  // `motion` displaces by more than a voxel onto P_t: the score translation_of_change maximises, for any motion.
+  double explained_fraction(const Frame& prev, const Frame& cur, const RigidMotion& motion) const;
 
  private:
   models::VoxelGrid grid_;

@@ -18,7 +18,8 @@ void add_infer_command(CLI::App& app) {
   auto job = std::make_shared<infer::InferJob>();
   auto policy = std::make_shared<std::string>("learned");
   auto weights = std::make_shared<std::string>();
-  auto readout = std::make_shared<std::string>("geometric");
+  auto readout = std::make_shared<std::string>(infer::joint_readout_name(infer::LearnedPerceptionConfig{}.joint_readout));
+  auto moved_part = std::make_shared<std::string>(infer::moved_part_name(infer::LearnedPerceptionConfig{}.moved_part));
   cmd->add_option("--object", job->object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)");
   cmd->add_option("--procedural", job->procedural_category,
                   "generate a procedural object of this category instead (see `sfa objects categories`)");
@@ -33,14 +34,19 @@ void add_infer_command(CLI::App& app) {
   cmd->add_option("--policy", *policy, "learned | gt (oracle actions) | random")->capture_default_str();
   cmd->add_option("--joint-readout", *readout,
                   "net (the paper: JointNet read back over the moved part) | geometric (the moved surface's rigid "
-                  "motion, docs/infer.md)")
+                  "motion) | hybrid (the net's type, the motion's axis; docs/infer.md)")
+      ->capture_default_str();
+  cmd->add_option("--moved-part", *moved_part,
+                  "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "
+                  "net's part stayed; docs/infer.md)")
       ->capture_default_str();
   cmd->add_option("--seed", job->episode.seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--out", job->out_dir, "output folder")->capture_default_str();
   cmd->add_flag("--quiet", job->quiet, "no progress lines");
-  cmd->callback([job, policy, weights, readout] {
+  cmd->callback([job, policy, weights, readout, moved_part] {
     job->episode.policy = infer::parse_policy(*policy);
     job->episode.pipeline.perception.joint_readout = infer::parse_joint_readout(*readout);
+    job->episode.pipeline.perception.moved_part = infer::parse_moved_part(*moved_part);
     job->weights_dir = weights->empty() ? infer::default_weights_dir() : std::filesystem::path(*weights);
     infer::run_infer_job(*job);
     std::printf("wrote %s/model.urdf, meshes/, steps.json, result.png\n", job->out_dir.string().c_str());

@@ -1,6 +1,8 @@
 #include "infer/learned_perception.h"
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "infer/articulated_model.h"
@@ -33,15 +35,31 @@ OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels
   return c;
 }
 
-const char* joint_readout_name(JointReadout r) { return r == JointReadout::Net ? "net" : "geometric"; }
+const char* joint_readout_name(JointReadout r) {
+  return r == JointReadout::Net ? "net" : r == JointReadout::Geometric ? "geometric" : "hybrid";
+}
 
 JointReadout parse_joint_readout(const std::string& name) {
   if (name == "net") return JointReadout::Net;
   if (name == "geometric") return JointReadout::Geometric;
-  throw std::invalid_argument("unknown joint read-out '" + name + "' (net or geometric)");
+  if (name == "hybrid") return JointReadout::Hybrid;
+  throw std::invalid_argument("unknown joint read-out '" + name + "' (net, geometric or hybrid)");
 }
 
 namespace {
+// The rigid motion of a step joint: the rotation by `amount` about the axis through the pivot, or the translation
+// by `amount` along the axis.
+RigidMotion motion_of(const StepJoint& j) {
+  RigidMotion m;
+  if (j.type == kRevolute) {
+    m.rotation = Eigen::AngleAxisd(j.amount, j.axis).toRotationMatrix();
+    m.translation = j.pivot - m.rotation * j.pivot;
+  } else {
+    m.translation = j.amount * j.axis;
+  }
+  return m;
+}
+
 std::shared_ptr<models::AggregationNet> checked(std::shared_ptr<models::AggregationNet> a) {
   if (!a) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
   return a;
@@ -57,6 +75,50 @@ LearnedPerception::LearnedPerception(std::shared_ptr<models::AggregationNet> agg
   if (!joint_) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
 }
 
+const char* moved_part_name(MovedPart m) { return m == MovedPart::Net ? "net" : "vacated"; }
+
+MovedPart parse_moved_part(const std::string& name) {
+  if (name == "net") return MovedPart::Net;
+  if (name == "vacated") return MovedPart::Vacated;
+  throw std::invalid_argument("unknown moved-part rule '" + name + "' (net or vacated)");
+}
+
+int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
+                   Tensor& history, Tensor& labels) {
+  const Tensor prev_labels = argmax(history_prev, 0);
+  const int64_t* before = prev_labels.data<int64_t>();
+  const float* occ_prev = prev.voxels.data<float>();  // channel 0: occupancy
+  const float* occ_cur = cur.voxels.data<float>();
+  const int64_t vol = prev_labels.numel();
+  int64_t size[models::kHistoryChannels] = {0};  // voxels per label at t-1; fewer than min_voxels: unused
+  int64_t visible = 0, vacated = 0, vacated_base = 0;
+  for (int64_t x = 0; x < vol; ++x) {
+    ++size[before[x]];
+    const bool left = occ_prev[x] > 0 && occ_cur[x] <= 0;
+    if (before[x] == label && occ_prev[x] > 0) {
+      ++visible;
+      vacated += left;
+    }
+    if (left && before[x] == 1) ++vacated_base;
+  }
+  if (size[label] < min_voxels) return label;  // the label's first part
+  const bool stayed = static_cast<double>(vacated) < kStayedVacatedFraction * static_cast<double>(visible);
+  if (!stayed || vacated_base <= vacated) return label;
+  int fresh = -1;
+  for (int l = 2; l < models::kHistoryChannels && fresh < 0; ++l)
+    if (size[l] < min_voxels) fresh = l;
+  if (fresh < 0) return label;  // every channel taken: the net's label stays
+  // The voxels the net newly gives `label` are the new part's: swap their two channels' probabilities.
+  float* h = history.data<float>();
+  int64_t* now = labels.data<int64_t>();
+  for (int64_t x = 0; x < vol; ++x)
+    if (now[x] == label && before[x] != label) {
+      std::swap(h[label * vol + x], h[fresh * vol + x]);
+      now[x] = fresh;
+    }
+  return fresh;
+}
+
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   NoGrad no_grad;
   const models::VoxelGrid& grid = aggregation_->config().grid;
@@ -70,30 +132,36 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   step.moved = change.changed_fraction() >= config_.min_changed_fraction;
   if (!step.moved) return step;
 
-  const Tensor labels = argmax(step.history, 0);  // [v, v, v]
-  const int64_t* lab = labels.data<int64_t>();
+  Tensor labels = argmax(step.history, 0);  // [v, v, v]
   int64_t count[models::kHistoryChannels] = {0};
   for (int64_t x = 0; x < vol; ++x)
-    if (change.appeared[x]) ++count[lab[x]];
+    if (change.appeared[x]) ++count[labels.data<int64_t>()[x]];
   int best = -1;
   for (int l = 2; l < models::kHistoryChannels; ++l)
     if (count[l] >= config_.min_part_voxels && (best < 0 || count[l] > count[best])) best = l;
   if (best < 0) return step;
+  if (config_.moved_part == MovedPart::Vacated)
+    best = split_new_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels);
   step.part_label = best;
+  const int64_t* lab = labels.data<int64_t>();
 
-  if (config_.joint_readout == JointReadout::Geometric) {
-    const PerceptionStep g = geometric_.update(history_prev, prev, cur);
-    if (g.has_joint) {
-      step.has_joint = true;
-      step.joint = g.joint;
-      return step;
-    }
+  // The geometric read-outs start from the moved surface's rigid registration (the heuristic's ICP).
+  PerceptionStep g;
+  if (config_.joint_readout != JointReadout::Net) g = geometric_.update(history_prev, prev, cur);
+  if (config_.joint_readout == JointReadout::Geometric && g.has_joint) {
+    step.has_joint = true;
+    step.joint = g.joint;
+    return step;
   }
   const Tensor out = joint_->forward(unsqueeze(models::make_joint_input(prev.voxels, cur.voxels), 0));
   std::vector<float> mask(vol, 0.0f);
   for (int64_t x = 0; x < vol; ++x) mask[x] = lab[x] == best ? 1.0f : 0.0f;
   const models::JointEstimate e = models::estimate_joint(out.data<float>(), mask.data(), grid);
-  if (!e.valid) return step;
+  if (!e.valid) {
+    step.has_joint = g.has_joint;
+    step.joint = g.joint;
+    return step;
+  }
   step.has_joint = true;
   StepJoint& j = step.joint;
   j.prismatic_probability = e.prismatic_probability;
@@ -112,6 +180,19 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
         ++n;
       }
     j.pivot = c / static_cast<double>(n);
+  }
+  if (config_.joint_readout == JointReadout::Hybrid && g.has_joint) {
+    // The registration's joint, unless the net says prismatic and a translation alone explains the change about
+    // as well as the registration's rotation does: a drawer sliding along itself fits a spurious rotation.
+    const std::optional<Translation> t = j.type == kPrismatic && g.joint.type == kRevolute
+                                             ? geometric_.translation_of_change(prev, cur)
+                                             : std::nullopt;
+    if (!t || t->score < kTranslationScoreShare * geometric_.explained_fraction(prev, cur, motion_of(g.joint))) {
+      step.joint = g.joint;
+      step.joint.prismatic_probability = e.prismatic_probability;
+      return step;
+    }
+    j.axis = t->translation.normalized();  // prismatic, pivot = the part's centre (above)
   }
 
   // The part's points at t that appeared at t: the moved surface.

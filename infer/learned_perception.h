@@ -19,16 +19,41 @@ namespace sfa::infer {
 //  * Net (the paper): JointNet's per-voxel type / axis / pivot distance read back over the part's voxels;
 //  * Geometric (this project's deviation, docs/infer.md): the rigid motion of the moved surface between P_{t-1}
 //    and P_t (ICP, the heuristic baseline's registration, infer/heuristic_perception.h) decomposed into a screw
-//    axis; the net's estimate when the registration finds no motion.
-enum class JointReadout { Net, Geometric };
+//    axis; the net's estimate when the registration finds no motion;
+//  * Hybrid: the registration's joint, unless JointNet says prismatic (its mean probability over the part) where
+//    the registration found a rotation and a translation alone (HeuristicPerception::translation_of_change)
+//    explains at least kTranslationScoreShare of what the rotation does (explained_fraction): then prismatic along
+//    that translation. The rigid registration of a drawer sliding along itself finds a spurious rotation, which the
+//    geometric read-out took for a hinge.
+enum class JointReadout { Net, Geometric, Hybrid };
 const char* joint_readout_name(JointReadout r);
-JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric"; throws otherwise
+JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric" | "hybrid"; throws otherwise
+constexpr double kTranslationScoreShare = 0.8;
+
+// Which part moved, once motion is seen:
+//  * Net (the paper): the discovered label the aggregation net gives the most newly occupied voxels;
+//  * Vacated (this project's deviation, docs/infer.md): the same, unless that label is a known part that stayed —
+//    fewer than kStayedVacatedFraction of its voxels visible at t-1 left at t, and the voxels that left were more
+//    often base (1) than that part at t-1 — in which case an undiscovered part moved and its voxels (those the net
+//    newly labels so) get the first unused label. The shipped aggregation net gives nearly every moving part the
+//    first discovered label, so a second drawer or temple merged into the first.
+enum class MovedPart { Net, Vacated };
+const char* moved_part_name(MovedPart m);
+MovedPart parse_moved_part(const std::string& name);  // "net" | "vacated"; throws otherwise
+constexpr double kStayedVacatedFraction = 0.2;
+
+// The Vacated rule on H_t (`history` [7, v, v, v], its argmax `labels` [v, v, v]) for the net's `label`: returns
+// the label the step's part gets, and when that is a new one, moves the part's voxels to it in both. A label with
+// fewer than `min_voxels` voxels in argmax H_{t-1} counts as unused.
+int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
+                   Tensor& history, Tensor& labels);
 
 struct LearnedPerceptionConfig {
   double min_changed_fraction = 0.02;
   int min_part_voxels = 4;
   bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
-  JointReadout joint_readout = JointReadout::Geometric;  // measured better on revolute joints (docs/infer.md)
+  JointReadout joint_readout = JointReadout::Hybrid;  // measured best of the three (docs/infer.md)
+  MovedPart moved_part = MovedPart::Vacated;
 };
 
 // Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).

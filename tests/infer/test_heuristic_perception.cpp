@@ -3,6 +3,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "infer/articulated_model.h"
@@ -184,6 +185,32 @@ TEST(HeuristicPerception, TranslatedDrawerIsPrismatic) {
   RecordProperty("amount", std::to_string(step.joint.amount));
   EXPECT_LT(axis_angle_error_deg(step.joint.axis, direction), 2.0);
   EXPECT_NEAR(step.joint.amount, 0.35, 0.03);
+}
+
+TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
+  Scene s;
+  s.grid.resolution = 48;
+  const Vector3d pull_by(0.4, 0.05, 0.0);  // out of the base along +x, as a procedural drawer
+  const std::pair<Vector3f, Vector3f> drawer{{0.1f, 0.1f, -0.3f}, {0.5f, 0.5f, -0.1f}};
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
+  s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
+  const HeuristicPerception heuristic(s.grid);
+  const std::optional<Translation> found = heuristic.translation_of_change(s.before, s.after);
+  ASSERT_TRUE(found.has_value());
+  const Vector3d t = found->translation;
+  RecordProperty("translation", std::to_string(t.x()) + " " + std::to_string(t.y()) + " " + std::to_string(t.z()));
+  EXPECT_LT(axis_angle_error_deg(t, pull_by), 3.0) << t.transpose();
+  EXPECT_NEAR(t.norm(), pull_by.norm(), 0.04);
+  // Its score is explained_fraction of that translation, and the true pull explains about as much.
+  RigidMotion pull, none;
+  pull.translation = pull_by;
+  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(s.before, s.after, RigidMotion{Eigen::Matrix3d::Identity(), t}));
+  EXPECT_NEAR(heuristic.explained_fraction(s.before, s.after, pull), found->score, 0.1);
+  EXPECT_GT(found->score, 0.2);
+  EXPECT_EQ(heuristic.explained_fraction(s.before, s.after, none), 0.0);  // the identity displaces nothing
+  // Nothing moved: no translation.
+  EXPECT_FALSE(heuristic.translation_of_change(s.before, s.before).has_value());
 }
 
 TEST(HeuristicPerception, NothingMovedKeepsTheHistory) {

@@ -1,0 +1,122 @@
+// The moved-part rule of the learned perception (infer/learned_perception.h split_new_part): when the
+// aggregation net gives a moving part the label of a known part that stayed where it was, the moving part gets
+// the first unused label; when the known part itself moved, or the rule is off, the net's label stays.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "infer/learned_perception.h"
+#include "models/voxel_volume.h"
+#include "tensor/ops.h"
+
+using namespace sfa;
+using namespace sfa::infer;
+
+namespace {
+
+constexpr int64_t kV = 6, kVol = kV * kV * kV;
+constexpr int64_t kChannels = models::kHistoryChannels;
+
+int64_t at(int i, int j, int k) { return (i * kV + j) * kV + k; }
+
+// One-hot history [7, v, v, v] of `labels` (0 free).
+Tensor history_of(const std::vector<int>& labels) {
+  Tensor h = Tensor::zeros({kChannels, kV, kV, kV});
+  float* p = h.data<float>();
+  for (int64_t x = 0; x < kVol; ++x) p[labels[x] * kVol + x] = 1.0f;
+  return h;
+}
+
+// A frame whose V has channel 0 = 1 where `occupied`.
+Frame frame_of(const std::vector<int64_t>& occupied) {
+  Frame f;
+  f.points = Tensor::zeros({1, 9});
+  f.voxels = Tensor::zeros({7, kV, kV, kV});
+  for (int64_t x : occupied) f.voxels.data<float>()[x] = 1.0f;
+  return f;
+}
+
+// The scene: a base row (k = 0), a known part 2 (i = 1, k = 2, j = 0..4) and an undiscovered part (i = 4, k = 2,
+// j = 0..4, base at t-1). `known_moves`: part 2 leaves for k = 3 at t; otherwise the other part does (to k = 3).
+struct Scene {
+  Tensor history_prev, history, labels;
+  Frame prev, cur;
+};
+
+Scene scene(bool known_moves) {
+  std::vector<int> before(kVol, 0), after(kVol, 0);
+  std::vector<int64_t> occ_prev, occ_cur;
+  for (int i = 0; i < kV; ++i)
+    for (int j = 0; j < kV; ++j) before[at(i, j, 0)] = after[at(i, j, 0)] = 1, occ_prev.push_back(at(i, j, 0)),
+                                 occ_cur.push_back(at(i, j, 0));
+  for (int j = 0; j < 5; ++j) {
+    before[at(1, j, 2)] = 2;
+    before[at(4, j, 2)] = 1;
+    occ_prev.push_back(at(1, j, 2));
+    occ_prev.push_back(at(4, j, 2));
+    const int moving_i = known_moves ? 1 : 4, still_i = known_moves ? 4 : 1;
+    occ_cur.push_back(at(moving_i, j, 3));
+    occ_cur.push_back(at(still_i, j, 2));
+    // The net as shipped: the moving part is labelled 2 where it arrived; the rest as before.
+    after[at(still_i, j, 2)] = before[at(still_i, j, 2)];
+    after[at(moving_i, j, 3)] = 2;
+  }
+  Scene s;
+  s.history_prev = history_of(before);
+  s.history = history_of(after);
+  s.labels = argmax(s.history, 0);
+  s.prev = frame_of(occ_prev);
+  s.cur = frame_of(occ_cur);
+  return s;
+}
+
+}  // namespace
+
+TEST(MovedPart, AKnownPartThatStayedMeansANewPart) {
+  Scene s = scene(/*known_moves=*/false);
+  const int label = split_new_part(s.history_prev, s.prev, s.cur, 2, 4, s.history, s.labels);
+  EXPECT_EQ(label, 3);
+  const Tensor argmax_now = argmax(s.history, 0);
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_EQ(s.labels.data<int64_t>()[at(4, j, 3)], 3) << j;  // the mover, in labels and in the history
+    EXPECT_EQ(argmax_now.data<int64_t>()[at(4, j, 3)], 3) << j;
+    EXPECT_FLOAT_EQ(s.history.data<float>()[3 * kVol + at(4, j, 3)], 1.0f);
+    EXPECT_FLOAT_EQ(s.history.data<float>()[2 * kVol + at(4, j, 3)], 0.0f);
+    EXPECT_EQ(argmax_now.data<int64_t>()[at(1, j, 2)], 2) << j;  // the known part keeps its label
+  }
+}
+
+TEST(MovedPart, AKnownPartThatMovedKeepsItsLabel) {
+  Scene s = scene(/*known_moves=*/true);
+  const std::vector<float> before = s.history.to_vector<float>();
+  EXPECT_EQ(split_new_part(s.history_prev, s.prev, s.cur, 2, 4, s.history, s.labels), 2);
+  EXPECT_EQ(s.history.to_vector<float>(), before);
+}
+
+TEST(MovedPart, AFirstPartAndAFullHistoryKeepTheNetsLabel) {
+  Scene s = scene(/*known_moves=*/false);
+  const std::vector<float> before = s.history.to_vector<float>();
+  // Label 3 was never given (its first part): the net's label stands.
+  EXPECT_EQ(split_new_part(s.history_prev, s.prev, s.cur, 3, 4, s.history, s.labels), 3);
+  // Fewer voxels of label 2 at t-1 than min_voxels: label 2 counts as unused, so this is its first part.
+  EXPECT_EQ(split_new_part(s.history_prev, s.prev, s.cur, 2, 6, s.history, s.labels), 2);
+  EXPECT_EQ(s.history.to_vector<float>(), before);
+  // Every discovered label taken at t-1: nothing to split into.
+  std::vector<int> full(kVol, 0);
+  const Tensor prev_labels = argmax(s.history_prev, 0);
+  for (int64_t x = 0; x < kVol; ++x) full[x] = static_cast<int>(prev_labels.data<int64_t>()[x]);
+  for (int l = 3; l < kChannels; ++l)
+    for (int j = 0; j < 4; ++j) full[at(l - 3, j, 5)] = l;  // 4 voxels each, in the free layer k = 5
+  const Tensor full_prev = history_of(full);
+  EXPECT_EQ(split_new_part(full_prev, s.prev, s.cur, 2, 3, s.history, s.labels), 2);
+  EXPECT_EQ(s.history.to_vector<float>(), before);
+}
+
+TEST(MovedPart, RuleNames) {
+  EXPECT_EQ(parse_moved_part("net"), MovedPart::Net);
+  EXPECT_EQ(parse_moved_part("vacated"), MovedPart::Vacated);
+  EXPECT_STREQ(moved_part_name(MovedPart::Vacated), "vacated");
+  EXPECT_THROW(parse_moved_part("votes"), std::invalid_argument);
+  EXPECT_EQ(parse_joint_readout("hybrid"), JointReadout::Hybrid);
+  EXPECT_STREQ(joint_readout_name(JointReadout::Hybrid), "hybrid");
+}

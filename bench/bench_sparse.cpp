@@ -6,7 +6,8 @@
 //   build/bench/bench_sparse --train aggregation|joint --data x.h5 --preset configs/models/paper.yaml [--reps 2]
 //     one training step (forward, the trainer's loss, backward, AdamW) on batch 1 built from the file (steps 0→1 of
 //     episode 0), dense and sparse backends of the same preset (`--only dense|sparse`: one of them). Prints
-//     `dense_s=.. sparse_s=.. cpu_dense_s=.. cpu_sparse_s=.. occupied=..`.
+//     `dense_s=.. sparse_s=.. cpu_dense_s=.. cpu_sparse_s=.. occupied=..`, then `# checksum dense=.. sparse=..`: a
+//     hash of the parameters after the steps (the same across two builds = bit-identical training).
 //   build/bench/bench_sparse --coverage --data x.h5 [--res 48]
 //     over every move t-1 -> t of the file: the share of H_t^gt's non-free voxels that lie on the aggregation net's
 //     sparse sites (H_{t-1}^gt not free ∪ V_{t-1} ∪ V_t, models/sparse_sites.h) for site margins 0..3, and the
@@ -131,6 +132,7 @@ int run_train(const std::string& data, const std::string& net, const std::string
   }
   const std::array<double, 7> weights{0.05, 1, 1, 1, 1, 1, 1};
   double seconds[2] = {0, 0}, cpu[2] = {0, 0};
+  uint64_t checksum[2] = {0, 0};
   for (int backend = 0; backend < 2; ++backend) {
     if (only == (backend ? "dense" : "sparse")) continue;  // --only: one backend (for profiling)
     cfg.unet.backend = backend ? models::Backend::Sparse : models::Backend::Dense;
@@ -151,15 +153,24 @@ int run_train(const std::string& data, const std::string& net, const std::string
     });
     seconds[backend] = t.wall;
     cpu[backend] = t.cpu;
+    // FNV-1a of the parameters' bytes after the 1 + reps steps: equal across builds = a kernel change kept every bit.
+    uint64_t h = 1469598103934665603ull;
+    for (const auto& [name, p] : model->named_parameters()) {
+      const auto* b = reinterpret_cast<const unsigned char*>(p.data<float>());
+      const int64_t bytes = p.numel() * 4;
+      for (int64_t i = 0; i < bytes; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    }
+    checksum[backend] = h;
   }
   std::printf("dense_s=%.4f sparse_s=%.4f cpu_dense_s=%.4f cpu_sparse_s=%.4f occupied=%lld\n", seconds[0], seconds[1],
               cpu[0], cpu[1], static_cast<long long>(s1.voxels.size()));
+  std::printf("# checksum dense=%016llx sparse=%016llx\n", static_cast<unsigned long long>(checksum[0]),
+              static_cast<unsigned long long>(checksum[1]));
   return 0;
 }
 
 int run_coverage(const std::string& data, int64_t res) {
   const auto reader = open_at(data, res);
-  const int64_t v = reader.resolution();
   int64_t covered[4] = {0, 0, 0, 0}, sites[4] = {0, 0, 0, 0}, target = 0, voxels_seen = 0;
   int64_t part_voxels = 0, part_covered[4] = {0, 0, 0, 0};  // the joint net's supervised voxels
   for (size_t e = 0; e < reader.num_episodes(); ++e) {

@@ -10,7 +10,9 @@
 //    site f/2. Each fine site has exactly one pair, so the same map read backwards is the transposed conv
 //    (coarse → the fine level's sites) and the 2×2×2 max pool.
 // Within one tap every output row appears at most once and every input row at most once: the per-tap scatters
-// of the convolution kernels never collide, so they parallelise over pairs without atomics.
+// of the convolution kernels never collide, so they parallelise over pairs without atomics. Within one tap the
+// pairs are also sorted by both rows (the input key is the output key plus a fixed offset, or a child's key maps
+// monotonically to its parent's): the kernels find the pairs of a block of rows by binary search.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -1,6 +1,8 @@
 // Kernel maps and site levels on hand-worked cases (nn/kernel_map.h, nn/sparse_tensor.h).
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -82,6 +84,24 @@ TEST(SparseLevel, FromMaskCoordsAndCache) {
   EXPECT_EQ(level->coarser()->stride(), 2);
   EXPECT_THROW(sfa::nn::SparseLevel(SiteGrid{1, 2, 2, 2}, {3, 1}), std::invalid_argument);
   EXPECT_THROW(sfa::nn::SparseLevel(SiteGrid{1, 2, 2, 2}, {8}), std::invalid_argument);
+}
+
+// The kernels find a block of rows' pairs by binary search (nn/kernels/sparse_conv.cpp): every tap's pairs must be
+// sorted by both rows, in the submanifold and the downsampling maps.
+TEST(KernelMap, PairsSortedByBothRowsInEveryTap) {
+  std::mt19937 g(80);
+  std::bernoulli_distribution on(0.3);
+  const SiteGrid grid{2, 6, 5, 8};
+  std::vector<int64_t> keys;
+  for (int64_t k = 0; k < grid.cells(); ++k)
+    if (on(g)) keys.push_back(k);
+  const auto level = std::make_shared<const sfa::nn::SparseLevel>(grid, keys);
+  for (const KernelMap* m : {&level->submanifold(3), &level->down_map()})
+    for (int64_t t = 0; t < m->taps; ++t)
+      for (int64_t p = m->begin[t] + 1; p < m->begin[t + 1]; ++p) {
+        ASSERT_LT(m->in[p - 1], m->in[p]);
+        ASSERT_LT(m->out[p - 1], m->out[p]);
+      }
 }
 
 }  // namespace

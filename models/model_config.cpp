@@ -31,6 +31,8 @@ const char* norm_name(Norm norm) {
 
 const char* backend_name(Backend backend) { return backend == Backend::Sparse ? "sparse" : "dense"; }
 
+const char* decoder_name(Decoder decoder) { return decoder == Decoder::Generative ? "generative" : "input_sites"; }
+
 namespace {
 
 constexpr NetKind kAllKinds[] = {NetKind::Hold, NetKind::Push, NetKind::Aggregation, NetKind::Joint};
@@ -73,6 +75,11 @@ UNetBackboneConfig parse_unet(core::YamlSection s) {
   else if (backend == "sparse") c.backend = Backend::Sparse;
   else s.fail("backend", "expected one of dense, sparse, got '" + backend + "'");
   s.get("site_margin", c.site_margin);
+  std::string decoder = decoder_name(c.decoder);
+  s.get("decoder", decoder);
+  if (decoder == "input_sites") c.decoder = Decoder::InputSites;
+  else if (decoder == "generative") c.decoder = Decoder::Generative;
+  else s.fail("decoder", "expected one of input_sites, generative, got '" + decoder + "'");
   s.finish();
   return c;
 }
@@ -152,6 +159,11 @@ void ModelConfig::validate(const std::string& source) const {
     if (u.backend == Backend::Sparse && u.norm == Norm::Group)
       bad("unet.norm", "group is not available with backend sparse (use batch or none)");
     if (u.site_margin < 0 || u.site_margin > 16) bad("unet.site_margin", "must be in [0, 16]");
+    if (u.decoder == Decoder::Generative) {
+      if (u.backend != Backend::Sparse) bad("unet.decoder", "generative needs backend sparse");
+      if (kind != NetKind::Aggregation) bad("unet.decoder", "generative is for the aggregation net only");
+      if (u.widths.size() < 2) bad("unet.decoder", "generative needs at least 2 levels (widths)");
+    }
     const int64_t factor = int64_t{1} << (u.widths.size() - 1);
     if (u.widths.size() > 20 || grid.resolution % factor != 0)
       bad("unet.widths", std::to_string(u.widths.size()) + " levels halve the grid " +
@@ -193,6 +205,8 @@ std::string ModelConfig::to_yaml() const {
     out << YAML::Key << "groups" << YAML::Value << unet.groups;
     out << YAML::Key << "backend" << YAML::Value << backend_name(unet.backend);
     out << YAML::Key << "site_margin" << YAML::Value << unet.site_margin;
+    // Written only when not the default, so the configs of earlier checkpoints read back unchanged.
+    if (unet.decoder != Decoder::InputSites) out << YAML::Key << "decoder" << YAML::Value << decoder_name(unet.decoder);
     out << YAML::EndMap;
   }
   out << YAML::EndMap;

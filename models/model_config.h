@@ -53,6 +53,12 @@ const char* norm_name(Norm norm);  // "batch", "group", "none"
 enum class Backend { Dense, Sparse };
 const char* backend_name(Backend backend);  // "dense", "sparse"
 
+// Where a sparse U-Net's decoder puts its outputs: on the input's sites (`input_sites`), or also on sites it
+// creates, children its occupancy heads predict occupied (`generative`, models/sparse_unet3d.h; the aggregation
+// net only, whose H_t can occupy voxels no input occupies).
+enum class Decoder { InputSites, Generative };
+const char* decoder_name(Decoder decoder);  // "input_sites", "generative"
+
 // 3D U-Net backbone of aggregation/joint: one level per width (widths[0] at full resolution, each further level
 // halves the grid), normalisation after every 3x3x3 convolution.
 struct UNetBackboneConfig {
@@ -63,9 +69,10 @@ struct UNetBackboneConfig {
   // Sparse backend: the active sites are the input's occupied voxels grown by this many voxels (Chebyshev), so
   // outputs can land next to the observed surfaces (the aggregation net's moved parts).
   int64_t site_margin = 0;
+  Decoder decoder = Decoder::InputSites;  // sparse backend only
   bool operator==(const UNetBackboneConfig& o) const {
     return widths == o.widths && norm == o.norm && groups == o.groups && backend == o.backend &&
-           site_margin == o.site_margin;
+           site_margin == o.site_margin && decoder == o.decoder;
   }
 };
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "models/unet3d_levels.h"
+#include "nn/sparse_generative.h"
 
 namespace sfa::models {
 
@@ -35,11 +36,19 @@ SparseUNet3d::SparseUNet3d(const UNet3dConfig& c, nn::Rng& rng) : config(c) {
       [&](int64_t in, int64_t out) { return std::make_shared<SparseConvNormBlock3d>(in, out, b.norm, rng); },
       [&](int64_t in, int64_t out) { return std::make_shared<nn::SparseConvTranspose3d>(in, out, true, rng); });
   head = register_module("head", std::make_shared<nn::SparseConv3d>(b.widths[0], c.out_channels, 1, true, rng));
+  if (b.decoder == Decoder::Generative) {  // after the head: the input_sites nets draw the same initial weights
+    auto occ_group = register_module("occ", std::make_shared<nn::ModuleGroup>());
+    for (size_t l = 0; l + 1 < b.widths.size(); ++l)
+      occ.push_back(occ_group->add(std::to_string(l), std::make_shared<nn::SparseConv3d>(b.widths[l + 1], 8, 1, true, rng)));
+  }
 }
 
 std::string SparseUNet3d::name() const { return unet3d_name("SparseUNet3d", config); }
 
-nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x) const {
+nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x) const { return forward(x, nullptr, false, nullptr); }
+
+nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x, const std::vector<int64_t>* occupied, bool teacher,
+                                       SparseDecoderAux* aux) const {
   if (!x.level || !x.features.defined() || x.features.dim() != 2 || x.channels() != config.in_channels)
     throw std::invalid_argument(name() + ": expected sparse input with " + std::to_string(config.in_channels) +
                                 " channels, got " + (x.features.defined() ? x.features.str() : std::string("none")));
@@ -56,8 +65,31 @@ nn::SparseTensor SparseUNet3d::forward(const nn::SparseTensor& x) const {
     h = enc[l]->forward(h);
     skips.push_back(h);
   }
-  for (size_t l = L - 1; l-- > 0;)
-    h = dec[l]->forward(nn::concat_channels(skips[l], up[l]->forward(h, skips[l].level)));
+  if (!generative()) {
+    for (size_t l = L - 1; l-- > 0;)
+      h = dec[l]->forward(nn::concat_channels(skips[l], up[l]->forward(h, skips[l].level)));
+    return head->forward(h);
+  }
+  // The occupied voxels at every level (parents of the level below), for the targets and the teacher.
+  std::vector<std::vector<int64_t>> occupied_at(occupied ? L : 0);
+  if (occupied) {
+    occupied_at[0] = *occupied;
+    for (size_t l = 1; l < L; ++l) occupied_at[l] = nn::parent_keys(occupied_at[l - 1], skips[l - 1].level->grid());
+  }
+  for (size_t l = L - 1; l-- > 0;) {
+    const Tensor logits = occ[l]->forward(h).features;
+    const nn::SiteGrid& fine_grid = skips[l].level->grid();
+    if (aux) {
+      aux->child_logits.push_back(logits);
+      if (occupied) {
+        aux->child_targets.push_back(nn::child_occupancy(*h.level, fine_grid, occupied_at[l], logits.dtype()));
+        aux->child_masks.push_back(nn::creatable_children(*h.level, *skips[l].level, logits.dtype()));
+      }
+    }
+    const auto sites = nn::grow_sites(h.level, logits.detach(), *skips[l].level,
+                                      occupied && teacher ? &occupied_at[l] : nullptr);
+    h = dec[l]->forward(nn::sparse_union(skips[l], up[l]->forward(h, sites)));
+  }
   return head->forward(h);
 }
 

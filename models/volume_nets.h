@@ -24,6 +24,12 @@ class AggregationNet : public Net {
  public:
   AggregationNet(const ModelConfig& config, nn::Rng& rng);
   Tensor forward(const Tensor& x) const;
+  // The same logits; with `target` (H_t labels [N, v, v, v], int64) and the generative decoder, `aux` gets its
+  // child-occupancy logits and targets (the target's non-free voxels), and in training mode those voxels' sites
+  // are created too (teacher forcing). `sites` (backend sparse): the sites the output was computed on.
+  Tensor forward(const Tensor& x, const Tensor& target, SparseDecoderAux* aux,
+                 std::shared_ptr<const nn::SparseLevel>* sites = nullptr) const;
+  bool generative() const { return sparse_unet && sparse_unet->generative(); }
   std::shared_ptr<UNet3d> unet;                // backend dense
   std::shared_ptr<SparseUNet3d> sparse_unet;   // backend sparse (registered as "unet" too)
 };

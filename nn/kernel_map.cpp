@@ -89,27 +89,35 @@ DownsampledLevel downsample_level(const std::vector<int64_t>& fine_keys, const S
   DownsampledLevel c;
   c.grid = {fine_grid.batch, (fine_grid.d + 1) / 2, (fine_grid.h + 1) / 2, (fine_grid.w + 1) / 2};
   std::vector<int64_t> parent(fine_keys.size());
-  std::vector<int32_t> tap(fine_keys.size());
   for (size_t n = 0; n < fine_keys.size(); ++n) {
     const Site f = unpack(fine_keys[n], fine_grid);
     parent[n] = pack({f.b, f.i / 2, f.j / 2, f.k / 2}, c.grid);
-    tap[n] = static_cast<int32_t>(((f.i % 2) * 2 + f.j % 2) * 2 + f.k % 2);
   }
   c.keys = parent;
   std::sort(c.keys.begin(), c.keys.end());
   c.keys.erase(std::unique(c.keys.begin(), c.keys.end()), c.keys.end());
-  KernelMap& m = c.map;
+  c.map = parent_map(fine_keys, fine_grid, c.keys, c.grid);
+  return c;
+}
+
+KernelMap parent_map(const std::vector<int64_t>& fine_keys, const SiteGrid& fine_grid,
+                     const std::vector<int64_t>& coarse_keys, const SiteGrid& coarse_grid) {
+  KernelMap m;
   m.taps = 8;
   m.in_rows = static_cast<int64_t>(fine_keys.size());
-  m.out_rows = static_cast<int64_t>(c.keys.size());
-  const SiteLookup lookup(c.keys, c.grid);
+  m.out_rows = static_cast<int64_t>(coarse_keys.size());
+  const SiteLookup lookup(coarse_keys, coarse_grid);
   std::vector<std::vector<int32_t>> ins(8), outs(8);
   for (size_t n = 0; n < fine_keys.size(); ++n) {
-    ins[tap[n]].push_back(static_cast<int32_t>(n));
-    outs[tap[n]].push_back(static_cast<int32_t>(lookup.find(parent[n])));
+    const Site f = unpack(fine_keys[n], fine_grid);
+    const int64_t row = lookup.find(pack({f.b, f.i / 2, f.j / 2, f.k / 2}, coarse_grid));
+    if (row < 0) throw std::invalid_argument("sparse level: a site's parent is not a site of the coarse level");
+    const int64_t t = ((f.i % 2) * 2 + f.j % 2) * 2 + f.k % 2;
+    ins[t].push_back(static_cast<int32_t>(n));
+    outs[t].push_back(static_cast<int32_t>(row));
   }
   assemble(m, ins, outs);
-  return c;
+  return m;
 }
 
 }  // namespace sfa::nn

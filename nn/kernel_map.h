@@ -12,6 +12,8 @@
 // Within one tap every output row appears at most once and every input row at most once: the per-tap scatters
 // of the convolution kernels never collide, so they parallelise over pairs without atomics. Within one tap the
 // pairs are also sorted by both rows (the input key is the output key plus a fixed offset, or a child's key maps
+// monotonically to its parent's): the kernels find the pairs of a block of rows by binary search. Within one tap the
+// pairs are also sorted by both rows (the input key is the output key plus a fixed offset, or a child's key maps
 // monotonically to its parent's): the kernels find the pairs of a block of rows by binary search.
 #pragma once
 #include <cstdint>
@@ -56,5 +58,11 @@ struct DownsampledLevel {
   KernelMap map;
 };
 DownsampledLevel downsample_level(const std::vector<int64_t>& fine_keys, const SiteGrid& fine_grid);
+
+// The downsampling map from `fine_keys` to given coarse sites (a superset of their parents; coarse sites without
+// a child get no pair): the map of a level created under a coarse one (nn/sparse_generative.h). Throws if a fine
+// site's parent is not among `coarse_keys`.
+KernelMap parent_map(const std::vector<int64_t>& fine_keys, const SiteGrid& fine_grid,
+                     const std::vector<int64_t>& coarse_keys, const SiteGrid& coarse_grid);
 
 }  // namespace sfa::nn

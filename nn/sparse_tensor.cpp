@@ -119,6 +119,18 @@ std::shared_ptr<const SparseLevel> SparseLevel::from_mask(const Tensor& mask) {
   return std::make_shared<const SparseLevel>(g, std::move(keys));
 }
 
+std::shared_ptr<const SparseLevel> SparseLevel::refine(const std::shared_ptr<const SparseLevel>& coarse,
+                                                       SiteGrid grid, std::vector<int64_t> keys) {
+  if (!coarse) fail("SparseLevel::refine", "no coarse level");
+  const SiteGrid& cg = coarse->grid();
+  if (!(SiteGrid{grid.batch, (grid.d + 1) / 2, (grid.h + 1) / 2, (grid.w + 1) / 2} == cg))
+    fail("SparseLevel::refine", "grid " + grid_str(grid) + " does not halve to the coarse grid " + grid_str(cg));
+  auto fine = std::make_shared<SparseLevel>(grid, std::move(keys), std::max<int64_t>(1, coarse->stride() / 2));
+  fine->down_ = std::make_unique<KernelMap>(parent_map(fine->keys_, grid, coarse->keys(), cg));
+  fine->coarser_ = coarse;
+  return fine;
+}
+
 Tensor SparseLevel::coords() const {
   Tensor c = Tensor::empty({rows(), 4}, DType::I64);
   int64_t* p = c.data<int64_t>();

@@ -21,6 +21,12 @@ class SparseLevel {
   SparseLevel(SiteGrid grid, std::vector<int64_t> keys, int64_t stride = 1);
   // The active sites of a dense [N, D, H, W] (or [N, 1, D, H, W]) mask: nonzero = active.
   static std::shared_ptr<const SparseLevel> from_mask(const Tensor& mask);
+  // A level created under `coarse` (nn/sparse_generative.h): `keys` on `grid`, which halves (rounding up) to
+  // coarse's grid; every site's parent must be a coarse site (coarse sites without a child are allowed). Its
+  // coarser() is `coarse` itself and down_map() pairs each site with its parent's row there, so
+  // sparse_conv_transpose3d(coarse features, this level) gives features at sites coarse never had children at.
+  static std::shared_ptr<const SparseLevel> refine(const std::shared_ptr<const SparseLevel>& coarse, SiteGrid grid,
+                                                   std::vector<int64_t> keys);
 
   const SiteGrid& grid() const { return grid_; }
   const std::vector<int64_t>& keys() const { return keys_; }

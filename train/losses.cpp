@@ -62,6 +62,20 @@ Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::a
   return nn::cross_entropy(logits, target, o);
 }
 
+Tensor occupancy_loss(const models::SparseDecoderAux& aux) {
+  if (aux.child_logits.size() != aux.child_targets.size() || aux.child_logits.size() != aux.child_masks.size())
+    throw std::invalid_argument("occupancy_loss: " + std::to_string(aux.child_logits.size()) + " levels of logits, " +
+                                std::to_string(aux.child_targets.size()) + " of targets, " +
+                                std::to_string(aux.child_masks.size()) + " of masks");
+  Tensor total = Tensor::scalar(0.0);
+  for (size_t l = 0; l < aux.child_logits.size(); ++l) {
+    const Tensor bce = nn::bce_with_logits(aux.child_logits[l], aux.child_targets[l], nn::Reduction::Mean,
+                                           Tensor::scalar(kOccupancyPosWeight), aux.child_masks[l]);
+    total = l == 0 ? bce : total + bce;
+  }
+  return aux.child_logits.empty() ? total : total / static_cast<double>(aux.child_logits.size());
+}
+
 JointLoss joint_loss(const Tensor& output, const JointTargets& t, const JointLossConfig& w) {
   const models::JointPrediction p = models::split_joint_output(output);
   JointLoss l;

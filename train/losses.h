@@ -4,13 +4,15 @@
 //    MSE): sum_i w_i |f_i - g_i|^2 / (3 sum_i w_i), w_i = moving_weight on moving points, 1 elsewhere;
 //    with push_target canonical, a point whose part can move both ways counts with the sign of the target
 //    nearer the prediction (min over ±g: either push direction is right there; signed_push_target);
-//  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels);
+//  * aggregation: voxel-wise cross entropy vs H_t^gt with per-label weights (free space is most voxels); with the
+//    generative decoder also the child-occupancy BCE of its site creation (occupancy_loss);
 //  * joint: BCE on the type logit (target 1 = prismatic, pos_weight type_pos_weight: most moves are revolute),
 //    cosine loss on the axis, MSE on the pivot distance —
 //    type and axis only on the moved part's voxels, the pivot distance only there and only for revolute joints.
 #pragma once
 #include <array>
 
+#include "models/sparse_unet3d.h"
 #include "tensor/tensor.h"
 #include "train/train_config.h"
 
@@ -28,6 +30,13 @@ Tensor movable_loss(const Tensor& logit, const Tensor& moving);
 Tensor signed_push_target(const Tensor& flow, const Tensor& flow_target, const Tensor& reversible);
 // logits [B, 7, v, v, v], target int64 [B, v, v, v]
 Tensor aggregation_loss(const Tensor& logits, const Tensor& target, const std::array<double, 7>& class_weights);
+// The generative decoder's site creation: BCE with logits of the child-occupancy logits vs their targets over the
+// creatable children (child_masks: not encoder sites, which are kept anyway — counting them taught the heads to
+// call every child of a surface occupied), positives weighted kOccupancyPosWeight (1–2 % of the creatable
+// children are occupied: unweighted, the heads learned to create nothing within 20 epochs), the mean over each
+// created level, averaged over the levels (0 with none). models/README.md "Backends" has the measurements.
+inline constexpr double kOccupancyPosWeight = 10.0;
+Tensor occupancy_loss(const models::SparseDecoderAux& aux);
 
 // Dense per-voxel targets of a joint batch, all [B, c, v, v, v].
 struct JointTargets {

@@ -125,12 +125,25 @@ class AggregationTask : public TrainTask {
     group_.add("aggregation", net_);
     grid_ = c.models.aggregation.grid;
   }
-  std::vector<std::string> loss_names() const override { return {"loss"}; }
-  std::vector<std::string> metric_names() const override { return {"part_iou", "base_iou", "moved_part_iou"}; }
+  // The generative decoder adds its site creation's loss: loss = cross_entropy + occupancy.
+  std::vector<std::string> loss_names() const override {
+    if (net_->generative()) return {"loss", "cross_entropy", "occupancy"};
+    return {"loss"};
+  }
+  // Backend sparse: site_coverage = the share of H_t^gt's non-free voxels on the sites the output was computed on,
+  // site_precision = the share of those sites that are non-free in H_t^gt.
+  std::vector<std::string> metric_names() const override {
+    if (net_->sparse_unet) return {"part_iou", "base_iou", "moved_part_iou", "site_coverage", "site_precision"};
+    return {"part_iou", "base_iou", "moved_part_iou"};
+  }
   std::vector<Tensor> losses(const Batch& batch) override {
     const AggregationBatch& b = as<AggregationBatch>(batch, "aggregation");
-    last_ = net_->forward(b.input);
-    return {aggregation_loss(last_, b.target, config_.aggregation.class_weights)};
+    models::SparseDecoderAux aux;
+    last_ = net_->forward(b.input, b.target, &aux, &last_sites_);
+    const Tensor ce = aggregation_loss(last_, b.target, config_.aggregation.class_weights);
+    if (!net_->generative()) return {ce};
+    const Tensor occ = occupancy_loss(aux);
+    return {ce + occ, ce, occ};
   }
   void evaluate(const Batch& batch, MetricTable& table) override {
     const AggregationBatch& b = as<AggregationBatch>(batch, "aggregation");
@@ -150,12 +163,26 @@ class AggregationTask : public TrainTask {
       if (iou.count(1)) table.add("base_iou", iou.at(1));
       if (moved_n) table.add("moved_part_iou", moved / moved_n);
     }
+    if (!last_sites_) return;
+    std::vector<uint8_t> on(static_cast<size_t>(b.target.numel()), 0);
+    for (int64_t k : last_sites_->keys()) on[static_cast<size_t>(k)] = 1;
+    const int64_t* lab = b.target.data<int64_t>();
+    for (int64_t s = 0; s < b.samples; ++s) {
+      int64_t wanted = 0, covered = 0, sites = 0;
+      for (int64_t k = s * vol; k < (s + 1) * vol; ++k) {
+        if (lab[k] != 0) ++wanted, covered += on[static_cast<size_t>(k)];
+        sites += on[static_cast<size_t>(k)];
+      }
+      if (wanted) table.add("site_coverage", static_cast<double>(covered) / static_cast<double>(wanted));
+      if (sites) table.add("site_precision", static_cast<double>(covered) / static_cast<double>(sites));
+    }
   }
 
  private:
   const TrainConfig& config_;
   std::shared_ptr<models::AggregationNet> net_;
   Tensor last_;
+  std::shared_ptr<const nn::SparseLevel> last_sites_;  // backend sparse: the output's sites
 };
 
 class JointTask : public TrainTask {

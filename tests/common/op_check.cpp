@@ -21,6 +21,14 @@ Tensor to_tensor(const FixtureTensor& f, DType dtype) {
   return t;
 }
 
+Tensor uniform_tensor(const Shape& shape, unsigned seed, DType dtype) {
+  std::mt19937 g(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Tensor t = Tensor::empty(shape, DType::F64);
+  for (int64_t n = 0; n < t.numel(); ++n) t.data<double>()[n] = u(g);
+  return t.to(dtype);
+}
+
 double max_rel_error(const Tensor& a, const Tensor& b) {
   if (!a.defined() || !b.defined() || a.shape() != b.shape()) return std::numeric_limits<double>::infinity();
   const Tensor ad = a.to(DType::F64), bd = b.to(DType::F64);

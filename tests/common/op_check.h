@@ -23,6 +23,9 @@ struct Tolerance {
 
 Tensor to_tensor(const FixtureTensor& f, DType dtype);
 
+// Uniform in [-1, 1] from std::mt19937(seed), drawn in double and cast to `dtype` (the sparse suites' inputs).
+Tensor uniform_tensor(const Shape& shape, unsigned seed, DType dtype = DType::F64);
+
 // Max over elements of |a - b| / (1 + |b|); shapes must match (else +inf).
 double max_rel_error(const Tensor& a, const Tensor& b);
 

@@ -22,12 +22,8 @@ using namespace sfa::models;
 
 namespace {
 
-Tensor rnd(const Shape& s, unsigned seed, DType dt = DType::F64) {
-  std::mt19937 g(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Tensor t = Tensor::empty(s, DType::F64);
-  for (int64_t n = 0; n < t.numel(); ++n) t.data<double>()[n] = u(g);
-  return t.to(dt);
+sfa::Tensor rnd(const sfa::Shape& s, unsigned seed, sfa::DType dt = sfa::DType::F64) {
+  return sfa::testing::uniform_tensor(s, seed, dt);
 }
 
 // Copies every parameter and buffer of the dense net into the sparse one (conv weights permuted to [k³, in, out]).

@@ -87,16 +87,21 @@ TEST(SparseLevel, FromMaskCoordsAndCache) {
 }
 
 // The kernels find a block of rows' pairs by binary search (nn/kernels/sparse_conv.cpp): every tap's pairs must be
-// sorted by both rows, in the submanifold and the downsampling maps.
+// sorted by both rows, in the submanifold, the downsampling and a created level's maps (SparseLevel::refine).
 TEST(KernelMap, PairsSortedByBothRowsInEveryTap) {
   std::mt19937 g(80);
   std::bernoulli_distribution on(0.3);
   const SiteGrid grid{2, 6, 5, 8};
-  std::vector<int64_t> keys;
-  for (int64_t k = 0; k < grid.cells(); ++k)
+  std::vector<int64_t> keys, all;
+  for (int64_t k = 0; k < grid.cells(); ++k) {
     if (on(g)) keys.push_back(k);
+    all.push_back(k);
+  }
   const auto level = std::make_shared<const sfa::nn::SparseLevel>(grid, keys);
-  for (const KernelMap* m : {&level->submanifold(3), &level->down_map()})
+  const auto full_coarse = sfa::nn::SparseLevel::from_mask(sfa::Tensor::ones({2, 3, 3, 4}));
+  const auto created = sfa::nn::SparseLevel::refine(full_coarse, grid, all);  // every child of every coarse site
+  ASSERT_EQ(created->coarser(), full_coarse);
+  for (const KernelMap* m : {&level->submanifold(3), &level->down_map(), &created->down_map()})
     for (int64_t t = 0; t < m->taps; ++t)
       for (int64_t p = m->begin[t] + 1; p < m->begin[t + 1]; ++p) {
         ASSERT_LT(m->in[p - 1], m->in[p]);

@@ -22,12 +22,8 @@ using sfa::nn::SparseLevel;
 using sfa::nn::SparseTensor;
 using Level = std::shared_ptr<const SparseLevel>;
 
-Tensor rnd(const sfa::Shape& s, unsigned seed, DType dt = DType::F64) {
-  std::mt19937 g(seed);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Tensor t = Tensor::empty(s, DType::F64);
-  for (int64_t n = 0; n < t.numel(); ++n) t.data<double>()[n] = u(g);
-  return t.to(dt);
+sfa::Tensor rnd(const sfa::Shape& s, unsigned seed, sfa::DType dt = sfa::DType::F64) {
+  return sfa::testing::uniform_tensor(s, seed, dt);
 }
 
 Level random_level(int64_t N, int64_t D, int64_t H, int64_t W, double occupancy, unsigned seed) {

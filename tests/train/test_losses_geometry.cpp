@@ -82,6 +82,25 @@ TEST(TrainLosses, AggregationClassWeights) {
   EXPECT_NEAR(expected, 1.1107346, 1e-6);
 }
 
+TEST(TrainLosses, OccupancyCountsOnlyCreatableChildren) {
+  // Level 1: logits 0 (BCE ln 2 each, positives × kOccupancyPosWeight); masked-out entries hold logit 5 vs
+  // target 0 and must not count. Level 2: one creatable child, logit 2, target 1: pw · log1p(e^-2). The loss is
+  // the mean of the two levels.
+  SparseDecoderAux aux;
+  aux.child_logits = {Tensor::from_vector<float>({0, 0, 5, 5, 0, 0, 5, 5}, {1, 8}),
+                      Tensor::from_vector<float>({2, 9, 9, 9, 9, 9, 9, 9}, {1, 8})};
+  aux.child_targets = {Tensor::from_vector<float>({1, 0, 0, 0, 1, 1, 0, 0}, {1, 8}),
+                       Tensor::from_vector<float>({1, 0, 0, 0, 0, 0, 0, 0}, {1, 8})};
+  aux.child_masks = {Tensor::from_vector<float>({1, 1, 0, 0, 1, 1, 0, 0}, {1, 8}),
+                     Tensor::from_vector<float>({1, 0, 0, 0, 0, 0, 0, 0}, {1, 8})};
+  const double pw = kOccupancyPosWeight;
+  const double expected = ((3 * pw + 1) * std::log(2.0) / 4 + pw * std::log1p(std::exp(-2.0))) / 2;
+  EXPECT_NEAR(occupancy_loss(aux).item(), expected, 1e-5);
+  EXPECT_NEAR(occupancy_loss(SparseDecoderAux{}).item(), 0.0, 0.0);
+  aux.child_targets.pop_back();
+  EXPECT_THROW(occupancy_loss(aux), std::invalid_argument);
+}
+
 namespace {
 
 // Two voxels; voxel 0 is the moved part, voxel 1 is not (its outputs are arbitrary).

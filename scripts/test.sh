@@ -17,6 +17,10 @@
 #   Stale objects are a trap: after a rebase that changes headers, an interrupted build can leave too little
 #   rebuilt (layout mismatches between old objects and new headers crash tests in ways that are not code defects).
 #   Rebuild with `cmake --build build-sanitize --clean-first` then.
+#   The sanitizer build has no -march=native, so AVX-512 code (tensor/gemm.cpp's micro-kernel, nn/kernels/
+#   sparse_gemm.cpp's fused kernels) is compiled out there. Those were checked in a separate tree at 3bdd2cc:
+#   the same flags plus -march=native (build-asan-native/), test_nn_sparse (24 tests) and test_models
+#   'Generative*:Sparse*' (14) clean; it found a dangling reference in a test (fixed), none in the kernels.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == "--sanitize" ]]; then

@@ -137,8 +137,7 @@ TEST(GenerativeDecoder, ThreadCountBitIdentity) {
   const SparseUNet3d gen(unet({8, 16, 16}, Decoder::Generative), rng);
   const auto level = random_level({2, 16, 16, 16}, 0.08, 17);
   const Tensor x0 = rnd({level->rows(), 3}, 18, DType::F32);
-  std::vector<int64_t> occupied;
-  for (int64_t k : random_level({2, 16, 16, 16}, 0.1, 19)->keys()) occupied.push_back(k);
+  const std::vector<int64_t> occupied = random_level({2, 16, 16, 16}, 0.1, 19)->keys();  // a copy
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     for (auto& [name, p] : gen.named_parameters()) p.zero_grad();

@@ -260,19 +260,29 @@ Eigen::Vector3d icp_translation(const std::vector<OrientedPoint>& source, const 
   return t;
 }
 
-// The share of `source` that translation `t` displaces by more than `voxel` onto `target` (within `voxel`): the
-// identity, which fits every static point, scores 0.
-double moved_onto_fraction(const std::vector<OrientedPoint>& source, const pcl::KdTreeFLANN<pcl::PointXYZ>& target,
-                           const Eigen::Vector3d& t, double voxel) {
-  if (source.empty() || t.norm() <= voxel) return 0;
+// The points of `source` that `motion` displaces by more than `voxel` onto `target` (within `voxel` of one of its
+// points): the moved surface. The identity, which fits every static point, keeps none.
+std::vector<OrientedPoint> displaced_onto(const std::vector<OrientedPoint>& source,
+                                          const pcl::KdTreeFLANN<pcl::PointXYZ>& target, const RigidMotion& motion,
+                                          double voxel) {
   std::vector<int> index(1);
   std::vector<float> sq(1);
-  int hits = 0;
+  std::vector<OrientedPoint> moved;
   for (const auto& p : source) {
-    const Eigen::Vector3f q = p.position + t.cast<float>();
-    hits += target.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel;
+    const Eigen::Vector3f q = apply(motion, p.position);
+    if ((q - p.position).norm() <= voxel) continue;
+    if (target.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel)
+      moved.push_back(p);
   }
-  return static_cast<double>(hits) / static_cast<double>(source.size());
+  return moved;
+}
+
+// Their share of `source` (0 for an empty one).
+double displaced_fraction(const std::vector<OrientedPoint>& source, const pcl::KdTreeFLANN<pcl::PointXYZ>& target,
+                          const RigidMotion& motion, double voxel) {
+  if (source.empty()) return 0;
+  return static_cast<double>(displaced_onto(source, target, motion, voxel).size()) /
+         static_cast<double>(source.size());
 }
 
 }  // namespace
@@ -394,20 +404,9 @@ PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Fra
     if (score >= best_score - kScoreSlack && rotation_angle(m) < smallest) smallest = rotation_angle(m), motion = m;
 
   // The moved points: displaced by more than a voxel onto P_t; the final motion from them alone.
-  auto moved_points = [&](const RigidMotion& m) {
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(xyz_cloud(region_cur));
-    std::vector<int> index(1);
-    std::vector<float> sq(1);
-    std::vector<OrientedPoint> moved;
-    for (const auto& p : region_prev) {
-      const Eigen::Vector3f q = apply(m, p.position);
-      if ((q - p.position).norm() <= voxel) continue;
-      if (tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel)
-        moved.push_back(p);
-    }
-    return moved;
-  };
+  pcl::KdTreeFLANN<pcl::PointXYZ> region_tree;
+  region_tree.setInputCloud(xyz_cloud(region_cur));
+  auto moved_points = [&](const RigidMotion& m) { return displaced_onto(region_prev, region_tree, m, voxel); };
   std::vector<OrientedPoint> moved_prev = moved_points(motion);
   if (static_cast<int>(moved_prev.size()) < config_.min_moved_points) return finish();
   motion = icp_rigid_motion(moved_prev, region_cur, motion, 1.5 * voxel, config_.icp_iterations, have_normals);
@@ -499,7 +498,8 @@ std::optional<Translation> HeuristicPerception::translation_of_change(const Fram
                                                    config_.icp_iterations);
     const Eigen::Vector3d t = icp_translation(region_prev, region_tree, region_cur, coarse, 2.0 * voxel,
                                               config_.icp_iterations);
-    const double score = moved_onto_fraction(region_prev, region_tree, t, voxel);
+    const double score =
+        displaced_fraction(region_prev, region_tree, RigidMotion{Eigen::Matrix3d::Identity(), t}, voxel);
     if (score > best_score) best_score = score, best = t;
   }
   if (best_score == 0 || best.norm() < config_.min_motion) return std::nullopt;
@@ -517,15 +517,7 @@ double HeuristicPerception::explained_fraction(const Frame& prev, const Frame& c
   const std::vector<OrientedPoint> region_cur = within(p_cur, arrived, kRegionVoxels * voxel);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(xyz_cloud(region_cur));
-  std::vector<int> index(1);
-  std::vector<float> sq(1);
-  int hits = 0;
-  for (const auto& p : region_prev) {
-    const Eigen::Vector3f q = apply(motion, p.position);
-    if ((q - p.position).norm() <= voxel) continue;
-    hits += tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, index, sq) > 0 && sq[0] <= voxel * voxel;
-  }
-  return static_cast<double>(hits) / static_cast<double>(region_prev.size());
+  return displaced_fraction(region_prev, tree, motion, voxel);
 }
 
 }  // namespace sfa::infer

@@ -18,8 +18,9 @@ void add_infer_command(CLI::App& app) {
   auto job = std::make_shared<infer::InferJob>();
   auto policy = std::make_shared<std::string>("learned");
   auto weights = std::make_shared<std::string>();
-  auto readout = std::make_shared<std::string>(infer::joint_readout_name(infer::LearnedPerceptionConfig{}.joint_readout));
-  auto moved_part = std::make_shared<std::string>(infer::moved_part_name(infer::LearnedPerceptionConfig{}.moved_part));
+  const infer::LearnedPerceptionConfig defaults;
+  auto readout = std::make_shared<std::string>(infer::joint_readout_name(defaults.joint_readout));
+  auto moved_part = std::make_shared<std::string>(infer::moved_part_name(defaults.moved_part));
   cmd->add_option("--object", job->object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)");
   cmd->add_option("--procedural", job->procedural_category,
                   "generate a procedural object of this category instead (see `sfa objects categories`)");

@@ -205,7 +205,8 @@ TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
   // Its score is explained_fraction of that translation, and the true pull explains about as much.
   RigidMotion pull, none;
   pull.translation = pull_by;
-  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(s.before, s.after, RigidMotion{Eigen::Matrix3d::Identity(), t}));
+  const RigidMotion found_motion{Eigen::Matrix3d::Identity(), t};
+  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(s.before, s.after, found_motion));
   EXPECT_NEAR(heuristic.explained_fraction(s.before, s.after, pull), found->score, 0.1);
   EXPECT_GT(found->score, 0.2);
   EXPECT_EQ(heuristic.explained_fraction(s.before, s.after, none), 0.0);  // the identity displaces nothing

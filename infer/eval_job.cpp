@@ -63,8 +63,8 @@ std::string job_text(const EvalJob& job) {
   // Not the count: object i is the same for every count, so a larger --count extends a finished run.
   s << "objects: " << job.objects << "\nseed: " << job.seed << "\nsteps: " << job.steps
     << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string()
-    << "\njoint_readout: " << joint_readout_name(job.joint_readout) << "\nmoved_part: " << moved_part_name(job.moved_part)
-    << "\n";
+    << "\njoint_readout: " << joint_readout_name(job.joint_readout)
+    << "\nmoved_part: " << moved_part_name(job.moved_part) << "\n";
   return s.str();
 }
 

@@ -467,12 +467,24 @@ PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Fra
   return finish();
 }
 
-std::optional<Translation> HeuristicPerception::translation_of_change(const Frame& prev, const Frame& cur) const {
+ChangeRegion HeuristicPerception::change_region(const Frame& prev, const Frame& cur) const {
   const Grid grid(grid_);
-  const double voxel = grid.size;
   const std::vector<OrientedPoint> p_prev = points_of(prev.points), p_cur = points_of(cur.points);
-  const auto [vacated, arrived] =
+  auto [vacated, arrived] =
       change_points(p_prev, p_cur, occupancy_of(prev.voxels, grid), occupancy_of(cur.voxels, grid), grid);
+  ChangeRegion c;
+  if (!vacated.empty() && !arrived.empty()) {  // a kd-tree needs points
+    c.region_prev = within(p_prev, vacated, kRegionVoxels * grid.size);
+    c.region_cur = within(p_cur, arrived, kRegionVoxels * grid.size);
+  }
+  c.vacated = std::move(vacated);
+  c.arrived = std::move(arrived);
+  return c;
+}
+
+std::optional<Translation> HeuristicPerception::translation_of_change(const ChangeRegion& change) const {
+  const double voxel = Grid(grid_).size;
+  const auto& [vacated, arrived, region_prev, region_cur] = change;
   if (static_cast<int>(vacated.size()) < config_.min_moved_points ||
       static_cast<int>(arrived.size()) < config_.min_moved_points)
     return std::nullopt;
@@ -487,8 +499,6 @@ std::optional<Translation> HeuristicPerception::translation_of_change(const Fram
     for (double d : {-0.5, -0.3, -0.15, 0.15, 0.3, 0.5}) starts.push_back(d * Eigen::Vector3d::Unit(axis));
   // Refine each on the region around the change (where the part also slid along itself), scored by the share of
   // the region it carries onto P_t.
-  const std::vector<OrientedPoint> region_prev = within(p_prev, vacated, kRegionVoxels * voxel);
-  const std::vector<OrientedPoint> region_cur = within(p_cur, arrived, kRegionVoxels * voxel);
   pcl::KdTreeFLANN<pcl::PointXYZ> region_tree;
   region_tree.setInputCloud(xyz_cloud(region_cur));
   double best_score = 0;
@@ -506,18 +516,11 @@ std::optional<Translation> HeuristicPerception::translation_of_change(const Fram
   return Translation{best, best_score};
 }
 
-double HeuristicPerception::explained_fraction(const Frame& prev, const Frame& cur, const RigidMotion& motion) const {
-  const Grid grid(grid_);
-  const double voxel = grid.size;
-  const std::vector<OrientedPoint> p_prev = points_of(prev.points), p_cur = points_of(cur.points);
-  const auto [vacated, arrived] =
-      change_points(p_prev, p_cur, occupancy_of(prev.voxels, grid), occupancy_of(cur.voxels, grid), grid);
-  if (vacated.empty() || arrived.empty()) return 0;
-  const std::vector<OrientedPoint> region_prev = within(p_prev, vacated, kRegionVoxels * voxel);
-  const std::vector<OrientedPoint> region_cur = within(p_cur, arrived, kRegionVoxels * voxel);
+double HeuristicPerception::explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const {
+  if (change.vacated.empty() || change.arrived.empty()) return 0;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(xyz_cloud(region_cur));
-  return displaced_fraction(region_prev, tree, motion, voxel);
+  tree.setInputCloud(xyz_cloud(change.region_cur));
+  return displaced_fraction(change.region_prev, tree, motion, Grid(grid_).size);
 }
 
 }  // namespace sfa::infer

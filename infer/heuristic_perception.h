@@ -58,6 +58,12 @@ double inlier_fraction(const std::vector<OrientedPoint>& source, const std::vect
 StepJoint joint_from_rigid_motion(const RigidMotion& motion, const Eigen::Vector3d& centre,
                                   double revolute_min_angle_deg);
 
+// A step's change: the points of P_{t-1} in voxels vacated at t and of P_t in voxels newly occupied at t, and the
+// points of each within 3 voxels of those (the region the registrations are scored on; empty when either side is).
+struct ChangeRegion {
+  std::vector<OrientedPoint> vacated, arrived, region_prev, region_cur;
+};
+
 // A translation-only registration of a step's change and its score (HeuristicPerception::explained_fraction).
 struct Translation {
   Eigen::Vector3d translation;
@@ -70,15 +76,18 @@ class HeuristicPerception final : public Perception {
   const char* name() const override { return "heuristic"; }
   PerceptionStep update(const Tensor& history_prev, const Frame& prev, const Frame& cur) override;
 
-  // The translation alone that best carries the changed surface of `prev` onto `cur` (a drawer, a sliding lid):
-  // translation-only ICP from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid axis, refined
-  // on the region around the change and scored by the share of that region it displaces by more than a voxel onto
-  // P_t (the identity scores 0). nullopt when too few points changed or no candidate moves any onto P_t.
-  std::optional<Translation> translation_of_change(const Frame& prev, const Frame& cur) const;
+  // The step's change: steps 2 and 3 above, as update() finds them.
+  ChangeRegion change_region(const Frame& prev, const Frame& cur) const;
 
-  // The share of the region around the change (points of P_{t-1} within 3 voxels of the vacated ones) that
-  // `motion` displaces by more than a voxel onto P_t: the score translation_of_change maximises, for any motion.
-  double explained_fraction(const Frame& prev, const Frame& cur, const RigidMotion& motion) const;
+  // The translation alone that best carries the changed surface onto P_t (a drawer, a sliding lid):
+  // translation-only ICP from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid axis, refined
+  // on the region and scored by explained_fraction (the identity scores 0). nullopt when fewer than
+  // `min_moved_points` changed on either side or no candidate moves any point onto P_t.
+  std::optional<Translation> translation_of_change(const ChangeRegion& change) const;
+
+  // The share of change.region_prev that `motion` displaces by more than a voxel onto change.region_cur: the score
+  // translation_of_change maximises, for any motion.
+  double explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const;
 
  private:
   models::VoxelGrid grid_;

@@ -184,10 +184,10 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   if (config_.joint_readout == JointReadout::Hybrid && g.has_joint) {
     // The registration's joint, unless the net says prismatic and a translation alone explains the change about
     // as well as the registration's rotation does: a drawer sliding along itself fits a spurious rotation.
-    const std::optional<Translation> t = j.type == kPrismatic && g.joint.type == kRevolute
-                                             ? geometric_.translation_of_change(prev, cur)
-                                             : std::nullopt;
-    if (!t || t->score < kTranslationScoreShare * geometric_.explained_fraction(prev, cur, motion_of(g.joint))) {
+    const ChangeRegion change = j.type == kPrismatic && g.joint.type == kRevolute ? geometric_.change_region(prev, cur)
+                                                                                  : ChangeRegion{};
+    const std::optional<Translation> t = geometric_.translation_of_change(change);
+    if (!t || t->score < kTranslationScoreShare * geometric_.explained_fraction(change, motion_of(g.joint))) {
       step.joint = g.joint;
       step.joint.prismatic_probability = e.prismatic_probability;
       return step;

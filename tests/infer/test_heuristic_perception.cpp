@@ -196,7 +196,8 @@ TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
   s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
   s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
   const HeuristicPerception heuristic(s.grid);
-  const std::optional<Translation> found = heuristic.translation_of_change(s.before, s.after);
+  const ChangeRegion change = heuristic.change_region(s.before, s.after);
+  const std::optional<Translation> found = heuristic.translation_of_change(change);
   ASSERT_TRUE(found.has_value());
   const Vector3d t = found->translation;
   RecordProperty("translation", std::to_string(t.x()) + " " + std::to_string(t.y()) + " " + std::to_string(t.z()));
@@ -206,12 +207,12 @@ TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
   RigidMotion pull, none;
   pull.translation = pull_by;
   const RigidMotion found_motion{Eigen::Matrix3d::Identity(), t};
-  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(s.before, s.after, found_motion));
-  EXPECT_NEAR(heuristic.explained_fraction(s.before, s.after, pull), found->score, 0.1);
+  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(change, found_motion));
+  EXPECT_NEAR(heuristic.explained_fraction(change, pull), found->score, 0.1);
   EXPECT_GT(found->score, 0.2);
-  EXPECT_EQ(heuristic.explained_fraction(s.before, s.after, none), 0.0);  // the identity displaces nothing
+  EXPECT_EQ(heuristic.explained_fraction(change, none), 0.0);  // the identity displaces nothing
   // Nothing moved: no translation.
-  EXPECT_FALSE(heuristic.translation_of_change(s.before, s.before).has_value());
+  EXPECT_FALSE(heuristic.translation_of_change(heuristic.change_region(s.before, s.before)).has_value());
 }
 
 TEST(HeuristicPerception, NothingMovedKeepsTheHistory) {

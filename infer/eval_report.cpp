@@ -30,6 +30,8 @@ int category_rank(const std::string& category) {
 }
 
 // What one table averages: per object (`object`) or per GT part (`part`); NaN = this item is not counted.
+// A `median` table gives per category the median of its items, and per split the median of all the split's items
+// pooled (row label "median"), not a mean of category medians.
 struct TableSpec {
   const char* id;
   const char* title;
@@ -38,6 +40,7 @@ struct TableSpec {
   int decimals;
   std::function<double(const EpisodeScore&)> object;
   std::function<double(const PartScore&)> part;
+  bool median = false;
 };
 
 bool movable(const PartScore& p) { return p.truth_type >= 0; }
@@ -59,6 +62,11 @@ const std::vector<TableSpec>& table_specs() {
        [](const PartScore& p) { return finite_or_nan(p.truth_type == kRevolute, p.axis_position_error); }},
       {"prismatic_axis_angle", "Prismatic axis angle error", "°", false, 2, nullptr,
        [](const PartScore& p) { return finite_or_nan(p.truth_type == kPrismatic, p.axis_angle_deg); }},
+      // Issue 15's goal is a median axis error: a few joints read 90° off dominate the means above.
+      {"revolute_axis_angle_median", "Revolute axis angle error, median", "°", false, 2, nullptr,
+       [](const PartScore& p) { return finite_or_nan(p.truth_type == kRevolute, p.axis_angle_deg); }, true},
+      {"prismatic_axis_angle_median", "Prismatic axis angle error, median", "°", false, 2, nullptr,
+       [](const PartScore& p) { return finite_or_nan(p.truth_type == kPrismatic, p.axis_angle_deg); }, true},
       {"revolute_state_error", "Revolute joint state error", "°", false, 2, nullptr,
        [](const PartScore& p) { return finite_or_nan(p.truth_type == kRevolute, p.state_error); }},
       {"prismatic_state_error", "Prismatic joint state error (normalised unit)", "", false, 3, nullptr,
@@ -78,10 +86,21 @@ const std::vector<TableSpec>& table_specs() {
 struct Accumulator {
   double sum = 0;
   int n = 0;
+  std::vector<double> values;  // kept for the median
   void add(double x) {
-    if (std::isfinite(x)) sum += x, ++n;
+    if (std::isfinite(x)) sum += x, ++n, values.push_back(x);
   }
   double mean() const { return n ? sum / n : kNaN; }
+  double median() const {  // the mean of the two middle values for an even count
+    if (values.empty()) return kNaN;
+    std::vector<double> v = values;
+    const size_t h = v.size() / 2;
+    std::nth_element(v.begin(), v.begin() + h, v.end());
+    const double upper = v[h];
+    if (v.size() % 2) return upper;
+    return 0.5 * (upper + *std::max_element(v.begin(), v.begin() + h));
+  }
+  double value(bool median_table) const { return median_table ? median() : mean(); }
 };
 
 std::string format_value(double x, int decimals) {
@@ -143,15 +162,16 @@ std::vector<ReportTable> build_report_tables(const std::vector<EpisodeScore>& sc
       return out;
     };
     auto mean_row = [&](const std::string& split, const std::vector<std::string>& cats) {
-      ReportRow row{split, "mean", std::vector<double>(m, kNaN), std::vector<int>(m, 0),
+      ReportRow row{split, spec.median ? "median" : "mean", std::vector<double>(m, kNaN), std::vector<int>(m, 0),
                     paper_row(split == "all" ? "all" : "")};
       for (size_t k = 0; k < m; ++k) {
-        Accumulator over_categories;
+        Accumulator over_categories, pooled;
         for (const std::string& c : cats) {
           over_categories.add(per_category[c][k].mean());
+          for (double x : per_category[c][k].values) pooled.add(x);
           row.counts[k] += per_category[c][k].n;
         }
-        row.values[k] = over_categories.mean();
+        row.values[k] = spec.median ? pooled.median() : over_categories.mean();
       }
       return row;
     };
@@ -163,7 +183,8 @@ std::vector<ReportTable> build_report_tables(const std::vector<EpisodeScore>& sc
       if (cats.empty()) continue;
       for (const std::string& c : cats) {
         ReportRow row{split, c, std::vector<double>(m), std::vector<int>(m), paper_row(c)};
-        for (size_t k = 0; k < m; ++k) row.values[k] = per_category[c][k].mean(), row.counts[k] = per_category[c][k].n;
+        for (size_t k = 0; k < m; ++k)
+          row.values[k] = per_category[c][k].value(spec.median), row.counts[k] = per_category[c][k].n;
         t.rows.push_back(row);
       }
       t.rows.push_back(mean_row(split, cats));
@@ -225,8 +246,8 @@ std::string report_markdown(const std::vector<ReportTable>& tables, const std::v
         ++finite;
         if (!std::isfinite(best) || (t.higher_is_better ? v > best : v < best)) best = v;
       }
-      const bool is_mean = row.label == "mean";
-      md << "| " << row.split << " | " << (is_mean ? "*mean*" : row.label) << " |";
+      const bool is_mean = row.label == "mean" || row.label == "median";
+      md << "| " << row.split << " | " << (is_mean ? "*" + row.label + "*" : row.label) << " |";
       for (double v : row.values) {
         // Bold compares the printed values, so a tie in the table is a tie in bold.
         const bool bold = finite >= 2 && std::isfinite(v) && format_value(v, t.decimals) == format_value(best, t.decimals);

@@ -13,7 +13,8 @@ namespace sfa::infer {
 
 struct ReportRow {
   std::string split;                 // "train", "unseen", "other" (a category sfa does not know), "all"
-  std::string label;                 // a category, or "mean" (mean over the split's categories)
+  std::string label;                 // a category, or "mean" (mean over the split's categories), or "median"
+                                     // (median of the split's items pooled, in a median table)
   std::vector<double> values;        // per method; NaN = nothing to score
   std::vector<int> counts;           // per method: objects (object-level tables) or parts/joints scored
   std::vector<double> paper;         // per paper column

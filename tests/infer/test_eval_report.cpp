@@ -129,3 +129,40 @@ TEST(EvalReport, CategorySplits) {
   EXPECT_EQ(category_split("Microwave"), "unseen");
   EXPECT_EQ(category_split("Toaster"), "other");
 }
+
+// Median tables: per category the median of its joints, per split the median of the split's joints pooled (not a
+// mean of category medians).
+TEST(EvalReport, MedianAxisErrorPoolsTheSplit) {
+  auto score = [](const char* object, const char* category, std::vector<double> axis_deg) {
+    EpisodeScore s;
+    s.object_id = object, s.category = category, s.method = "sfa", s.steps = 5;
+    for (double a : axis_deg) {
+      PartScore p;
+      p.truth_type = 0, p.joint_found = true, p.axis_angle_deg = a;
+      s.parts.push_back(p);
+    }
+    PartScore prismatic;  // not a revolute joint: in neither revolute table
+    prismatic.truth_type = 1, prismatic.axis_angle_deg = 80.0;
+    s.parts.push_back(prismatic);
+    return s;
+  };
+  const std::vector<EpisodeScore> scores = {score("Safe_0", "Safe", {2.0}), score("Safe_1", "Safe", {30.0, 4.0}),
+                                            score("Microwave_0", "Microwave", {10.0})};
+  const std::vector<ReportTable> tables = build_report_tables(scores, {"sfa"});
+  auto row = [&](const std::string& id, const std::string& split, const std::string& label) {
+    for (const ReportTable& t : tables)
+      if (t.id == id)
+        for (const ReportRow& r : t.rows)
+          if (r.split == split && r.label == label) return r;
+    ADD_FAILURE() << "no row " << id << " " << split << " " << label;
+    return ReportRow{};
+  };
+  EXPECT_DOUBLE_EQ(row("revolute_axis_angle_median", "train", "Safe").values[0], 4.0);  // {2, 4, 30}
+  EXPECT_DOUBLE_EQ(row("revolute_axis_angle_median", "unseen", "Microwave").values[0], 10.0);
+  EXPECT_DOUBLE_EQ(row("revolute_axis_angle_median", "all", "median").values[0], 7.0);  // {2, 4, 10, 30}
+  EXPECT_EQ(row("revolute_axis_angle_median", "all", "median").counts[0], 4);
+  EXPECT_DOUBLE_EQ(row("revolute_axis_angle", "all", "mean").values[0], (12.0 + 10.0) / 2);  // category means
+  EXPECT_DOUBLE_EQ(row("prismatic_axis_angle_median", "all", "median").values[0], 80.0);
+  const std::string md = report_markdown(tables, scores, ReportContext{"x", {"sfa"}, {}});
+  EXPECT_NE(md.find("| all | *median* | 7.00 |"), std::string::npos) << md;
+}

@@ -3,9 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 #include <string>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "models/point_input.h"
 #include "tensor/autograd.h"
@@ -41,6 +46,31 @@ Eigen::Vector3f normal_of(const Frame& f, int i) {
 
 }  // namespace
 
+std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double>& scores, double radius) {
+  const int64_t n = frame.points.size(0);
+  if (static_cast<int64_t>(scores.size()) != n)
+    throw std::invalid_argument("smoothed_scores: " + std::to_string(scores.size()) + " scores for " +
+                                std::to_string(n) + " points");
+  if (radius <= 0) return scores;
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int64_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = point_of(frame, static_cast<int>(i));
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  std::vector<double> out(n);
+  std::vector<int> near;
+  std::vector<float> distances;
+  for (int64_t i = 0; i < n; ++i) {
+    tree.radiusSearch((*cloud)[i], radius, near, distances);
+    double sum = 0;
+    for (int j : near) sum += scores[j];
+    out[i] = near.empty() ? scores[i] : sum / static_cast<double>(near.size());
+  }
+  return out;
+}
+
 const char* push_direction_name(PushDirection d) { return d == PushDirection::Flow ? "flow" : "normal"; }
 
 PushDirection parse_push_direction(const std::string& name) {
@@ -58,16 +88,23 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
   const Tensor output = push.forward(models::make_push_input(frame.points, at_points, h));
-  const std::vector<double> scores = models::push_scores(output, head);
+  const std::vector<double> scores = smoothed_scores(frame, models::push_scores(output, head), config.score_radius);
   const std::vector<float> flow = models::split_push_output(output, head).flow.to_vector<float>();
   auto flow_at = [&](int64_t i) { return Eigen::Vector3f(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]); };
   // Push memory: near earlier failed pushes, +1 = push as predicted, -1 = the other sign (only the predicted
-  // sign failed there), 0 = skip (both signs failed there).
+  // sign failed there), 0 = skip (both signs failed there, or the point is on a failed push's face).
+  const float face_cos = static_cast<float>(std::cos(config.face_normal_deg * M_PI / 180.0));
+  auto on_face = [&](const FailedPush& f, const Eigen::Vector3f& p, const Eigen::Vector3f& normal) {
+    return config.face_memory && f.normal.squaredNorm() > 0.25f && std::abs(f.normal.dot(normal)) >= face_cos &&
+           std::abs(f.normal.dot(p - f.point)) <= config.face_plane_offset;
+  };
   auto memory_sign = [&](int64_t i) {
     if (!config.push_memory || failed.empty()) return 1;
     const Eigen::Vector3f p = point_of(frame, static_cast<int>(i)), d = flow_at(i);
+    const Eigen::Vector3f normal = normal_of(frame, static_cast<int>(i));
     bool same = false, opposite = false;
     for (const FailedPush& f : failed) {
+      if (on_face(f, p, normal)) return 0;
       if ((f.point - p).norm() > config.memory_radius) continue;
       (f.direction.dot(d) >= 0 ? same : opposite) = true;
     }
@@ -88,6 +125,7 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   a.push_score = best;
   Eigen::Vector3f d = flow_at(a.push_index) * static_cast<float>(sign);
   const Eigen::Vector3f normal = normal_of(frame, a.push_index);
+  a.push_normal = normal;
   if (config.push_direction == PushDirection::Normal && normal.norm() > 1e-6f)
     d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);

@@ -2,7 +2,9 @@
 //  * learned: hold = a uniform draw among the top_k points of the hold score sigmoid(HoldNet(P_t ⊕ H_t(p)));
 //    push = the point of largest push score (models::push_scores), direction = its predicted flow's;
 //    with push memory (this project's deviation, docs/infer.md) a push that moved nothing is not repeated: near a
-//    failed push the other sign is tried, and once both failed there the region is skipped;
+//    failed push the other sign is tried, and once both failed there the region is skipped; with face memory the
+//    failed push's whole face is skipped at once; with score smoothing the push point is the one whose
+//    neighbourhood scores highest, not a single point's spike;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
 // `fixed_hold` >= 0: hold that row instead of drawing from the hold net (which then does not run).
 // The oracle (GT-Act) needs the simulator's ground truth and lives in the simulated driver (infer/episode.cpp).
@@ -23,6 +25,7 @@ struct Action {
   Eigen::Vector3f hold_point = Eigen::Vector3f::Zero();
   Eigen::Vector3f push_point = Eigen::Vector3f::Zero();
   Eigen::Vector3f push_direction = Eigen::Vector3f::UnitX();  // unit
+  Eigen::Vector3f push_normal = Eigen::Vector3f::Zero();     // the observed surface normal at the push point
   double hold_score = 0, push_score = 0;  // sigmoid of the hold logit, flow magnitude (learned only)
 };
 
@@ -49,6 +52,15 @@ struct LearnedPolicyConfig {
   bool zero_history = false;  // the NoHistory ablation: H_t at the points zeroed
   bool push_memory = true;    // remember pushes that moved nothing (false = the paper's memoryless policy)
   double memory_radius = 0.15;  // normalised units: a push point this close to a failed one is "the same place"
+  // Face memory (this project's deviation, docs/infer.md; needs push_memory): a point on the plane of a failed
+  // push — normal within face_normal_deg of the failed point's, at most face_plane_offset off its plane — is
+  // skipped, whichever sign. A closed box's top that reads as a lid is then tried once, not five times.
+  bool face_memory = true;
+  double face_normal_deg = 25.0;
+  double face_plane_offset = 0.05;
+  // Score smoothing (this project's deviation, docs/infer.md): the push point maximises the mean push score of
+  // the points within this radius (normalised units) instead of the score of one point; 0 = the paper's argmax.
+  double score_radius = 0.1;
   PushDirection push_direction = PushDirection::Flow;
   HoldRule hold_rule = HoldRule::Draw;
 };
@@ -57,7 +69,12 @@ struct LearnedPolicyConfig {
 struct FailedPush {
   Eigen::Vector3f point = Eigen::Vector3f::Zero();
   Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  // unit
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();      // at the point; zero = unknown (no face memory)
 };
+
+// Each point's score replaced by the mean score of the points within `radius` of it (itself included; PCL's
+// kd-tree). radius <= 0 returns the scores unchanged.
+std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double>& scores, double radius);
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,

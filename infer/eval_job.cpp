@@ -45,6 +45,10 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
     o.pipeline.perception.zero_history = true;
   }
   if (method == "no-memory") o.pipeline.policy.push_memory = false;  // sfa with the paper's memoryless policy
+  if (method == "point-memory") {  // sfa with the policy of 2026-12-15: point memory, the single best point
+    o.pipeline.policy.face_memory = false;
+    o.pipeline.policy.score_radius = 0;
+  }
   if (method == "normal-push") o.pipeline.policy.push_direction = PushDirection::Normal;
   if (method == "flow-push") o.pipeline.policy.push_direction = PushDirection::Flow;
   if (method == "gt-hold") o.oracle_hold = true;  // a diagnostic: sfa's push with a GT base hold
@@ -72,7 +76,8 @@ std::string job_text(const EvalJob& job) {
 
 const std::vector<std::string>& eval_method_names() {
   static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
-                                                 "no-memory", "normal-push", "flow-push", "gt-hold", "far-hold", "draw-hold"};
+                                                 "no-memory", "point-memory", "normal-push", "flow-push", "gt-hold",
+                                                 "far-hold", "draw-hold"};
   return names;
 }
 

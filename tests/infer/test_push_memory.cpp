@@ -125,3 +125,60 @@ TEST(HoldRule, FarHoldsTheTopCandidateFarthestFromTheDrawnPush) {
   EXPECT_STREQ(hold_rule_name(HoldRule::Draw), "draw");
   EXPECT_THROW(parse_hold_rule("near"), std::invalid_argument);
 }
+
+namespace {
+
+// A frame of two faces of a box: the top z = 0.5 (normal +z) and the front x = 0.5 (normal +x), 150 points each.
+Frame two_faces() {
+  nn::Rng rng(5);
+  std::vector<float> p;
+  for (int i = 0; i < 150; ++i) p.insert(p.end(), {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.5f, 0, 0, 1, 0.5f, 0.5f, 0.5f});
+  for (int i = 0; i < 150; ++i) p.insert(p.end(), {0.5f, rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 1, 0, 0, 0.5f, 0.5f, 0.5f});
+  Frame f;
+  f.points = Tensor::from_vector(p, {300, 9});
+  return f;
+}
+
+}  // namespace
+
+TEST(FaceMemory, AFailedPushRulesOutItsWholeFace) {
+  Fixture f = make_fixture();
+  f.frame = two_faces();
+  LearnedPolicyConfig c;
+  const Action first = act(f, c, {});
+  ASSERT_GE(first.push_index, 0);
+  const Eigen::Vector3f n = first.push_normal;
+  ASSERT_NEAR(n.norm(), 1.0, 1e-6);  // the fixture's normal at the point
+  // That push failed: the next one is on the other face, far beyond memory_radius.
+  const Action second = act(f, c, {{first.push_point, first.push_direction, n}});
+  EXPECT_LT(std::abs(second.push_normal.dot(n)), 0.5f) << "pushed the failed face again";
+  // Without face memory: the other sign at the same point (the point memory).
+  c.face_memory = false;
+  const Action point_only = act(f, c, {{first.push_point, first.push_direction, n}});
+  EXPECT_EQ(point_only.push_index, first.push_index);
+  EXPECT_NEAR((point_only.push_direction + first.push_direction).norm(), 0.0, 1e-6);
+  // A failed push with no normal recorded (zero) has no face.
+  c.face_memory = true;
+  const Action no_normal = act(f, c, {{first.push_point, first.push_direction}});
+  EXPECT_EQ(no_normal.push_index, first.push_index);
+  // Both faces failed: the memory rules out everything, and the best point comes back (no empty push).
+  const FailedPush other{second.push_point, second.push_direction, second.push_normal};
+  const Action last = act(f, c, {{first.push_point, first.push_direction, n}, other});
+  EXPECT_GE(last.push_index, 0);
+}
+
+TEST(ScoreSmoothing, MeanOverTheRadiusByHand) {
+  // Four points on the x axis at 0, 0.05, 0.1 and 1; scores 1, 0, 0.5 and 0.9.
+  std::vector<float> p;
+  for (float x : {0.0f, 0.05f, 0.1f, 1.0f}) p.insert(p.end(), {x, 0, 0, 0, 0, 1, 0, 0, 0});
+  Frame f;
+  f.points = Tensor::from_vector(p, {4, 9});
+  const std::vector<double> scores{1.0, 0.0, 0.5, 0.9};
+  const std::vector<double> s = smoothed_scores(f, scores, 0.07);
+  EXPECT_NEAR(s[0], 0.5, 1e-12);           // {0, 0.05}
+  EXPECT_NEAR(s[1], 0.5, 1e-12);           // {0, 0.05, 0.1}
+  EXPECT_NEAR(s[2], 0.25, 1e-12);          // {0.05, 0.1}
+  EXPECT_NEAR(s[3], 0.9, 1e-12);           // alone
+  EXPECT_EQ(smoothed_scores(f, scores, 0), scores);  // off: the paper's per-point scores
+  EXPECT_THROW(smoothed_scores(f, {1.0}, 0.1), std::invalid_argument);
+}

@@ -4,10 +4,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "core/text_file.h"
+#include "infer/eval_job.h"
 #include "infer/eval_report.h"
+#include "infer/iou_curve_plot.h"
 #include "infer/score_json.h"
 
 using namespace sfa::infer;
@@ -165,4 +168,11 @@ TEST(EvalReport, MedianAxisErrorPoolsTheSplit) {
   EXPECT_DOUBLE_EQ(row("prismatic_axis_angle_median", "all", "median").values[0], 80.0);
   const std::string md = report_markdown(tables, scores, ReportContext{"x", {"sfa"}, {}});
   EXPECT_NE(md.find("| all | *median* | 7.00 |"), std::string::npos) << md;
+}
+
+// report.md names each method's curve by its colour: no two methods of one run share one.
+TEST(EvalReport, EveryMethodHasItsOwnCurveColour) {
+  std::set<std::string> names;
+  for (size_t k = 0; k < eval_method_names().size(); ++k) names.insert(curve_colour_name(static_cast<int>(k)));
+  EXPECT_EQ(names.size(), eval_method_names().size());
 }

@@ -92,11 +92,17 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   const std::vector<float> flow = models::split_push_output(output, head).flow.to_vector<float>();
   auto flow_at = [&](int64_t i) { return Eigen::Vector3f(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]); };
   // Push memory: near earlier failed pushes, +1 = push as predicted, -1 = the other sign (only the predicted
-  // sign failed there), 0 = skip (both signs failed there, or the point is on a failed push's face).
+  // sign failed there), 0 = skip (both signs failed there, the point is on a failed push's face, or a failed push
+  // nearby went the way this point's would).
   const float face_cos = static_cast<float>(std::cos(config.face_normal_deg * M_PI / 180.0));
   auto on_face = [&](const FailedPush& f, const Eigen::Vector3f& p, const Eigen::Vector3f& normal) {
     return config.face_memory && f.normal.squaredNorm() > 0.25f && std::abs(f.normal.dot(normal)) >= face_cos &&
            std::abs(f.normal.dot(p - f.point)) <= config.face_plane_offset;
+  };
+  const float direction_cos = static_cast<float>(std::cos(config.direction_memory_deg * M_PI / 180.0));
+  auto same_direction_nearby = [&](const FailedPush& f, const Eigen::Vector3f& p, const Eigen::Vector3f& d) {
+    return config.direction_memory_radius > 0 && (f.point - p).norm() <= config.direction_memory_radius &&
+           d.norm() > 1e-9f && f.direction.dot(d.normalized()) >= direction_cos;
   };
   auto memory_sign = [&](int64_t i) {
     if (!config.push_memory || failed.empty()) return 1;
@@ -105,6 +111,7 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
     bool same = false, opposite = false;
     for (const FailedPush& f : failed) {
       if (on_face(f, p, normal)) return 0;
+      if (same_direction_nearby(f, p, d)) return 0;
       if ((f.point - p).norm() > config.memory_radius) continue;
       (f.direction.dot(d) >= 0 ? same : opposite) = true;
     }

@@ -3,7 +3,7 @@
 //    push = the point of largest push score (models::push_scores), direction = its predicted flow's;
 //    with push memory (this project's deviation, docs/infer.md) a push that moved nothing is not repeated: near a
 //    failed push the other sign is tried, and once both failed there the region is skipped; with face memory the
-//    failed push's whole face is skipped at once; with score smoothing the push point is the one whose
+//    failed push's whole face is skipped at once, with direction memory the same direction nearby; with score smoothing the push point is the one whose
 //    neighbourhood scores highest, not a single point's spike;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
 // `fixed_hold` >= 0: hold that row instead of drawing from the hold net (which then does not run).
@@ -54,10 +54,17 @@ struct LearnedPolicyConfig {
   double memory_radius = 0.15;  // normalised units: a push point this close to a failed one is "the same place"
   // Face memory (this project's deviation, docs/infer.md; needs push_memory): a point on the plane of a failed
   // push — normal within face_normal_deg of the failed point's, at most face_plane_offset off its plane — is
-  // skipped, whichever sign. A closed box's top that reads as a lid is then tried once, not five times.
+  // skipped, whichever sign. A closed box's top that reads as a lid is then tried once, not five times. 60° and
+  // not less: the normals of a face's points near its edges tilt towards the next face (PCA over 16 neighbours),
+  // and a tighter cone left exactly those points, where the smoothed score then peaked.
   bool face_memory = true;
-  double face_normal_deg = 25.0;
+  double face_normal_deg = 60.0;
   double face_plane_offset = 0.05;
+  // Direction memory (this project's deviation, docs/infer.md; needs push_memory; 0 = off): a point within this
+  // radius of a failed push whose predicted direction is within direction_memory_deg of that push's is skipped.
+  // A table top that reads as a lid is pushed up on its top, then on its rims: one "lift here" rule per region.
+  double direction_memory_radius = 0.5;
+  double direction_memory_deg = 30.0;
   // Score smoothing (this project's deviation, docs/infer.md): the push point maximises the mean push score of
   // the points within this radius (normalised units) instead of the score of one point; 0 = the paper's argmax.
   double score_radius = 0.1;

@@ -47,6 +47,7 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
   if (method == "no-memory") o.pipeline.policy.push_memory = false;  // sfa with the paper's memoryless policy
   if (method == "point-memory") {  // sfa with the policy of 2026-12-15: point memory, the single best point
     o.pipeline.policy.face_memory = false;
+    o.pipeline.policy.direction_memory_radius = 0;
     o.pipeline.policy.score_radius = 0;
   }
   if (method == "normal-push") o.pipeline.policy.push_direction = PushDirection::Normal;

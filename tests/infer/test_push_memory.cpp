@@ -56,6 +56,7 @@ Action act(const Fixture& f, const LearnedPolicyConfig& c, const std::vector<Fai
 TEST(PushMemory, TheOtherSignThenAnotherPlace) {
   const Fixture f = make_fixture();
   LearnedPolicyConfig c;
+  c.direction_memory_radius = 0;  // the point memory alone (no normals recorded: no face memory either)
   const Action first = act(f, c, {});
   ASSERT_GE(first.push_index, 0);
   // The same push failed: same point, opposite direction.
@@ -154,6 +155,7 @@ TEST(FaceMemory, AFailedPushRulesOutItsWholeFace) {
   EXPECT_LT(std::abs(second.push_normal.dot(n)), 0.5f) << "pushed the failed face again";
   // Without face memory: the other sign at the same point (the point memory).
   c.face_memory = false;
+  c.direction_memory_radius = 0;
   const Action point_only = act(f, c, {{first.push_point, first.push_direction, n}});
   EXPECT_EQ(point_only.push_index, first.push_index);
   EXPECT_NEAR((point_only.push_direction + first.push_direction).norm(), 0.0, 1e-6);
@@ -181,4 +183,22 @@ TEST(ScoreSmoothing, MeanOverTheRadiusByHand) {
   EXPECT_NEAR(s[3], 0.9, 1e-12);           // alone
   EXPECT_EQ(smoothed_scores(f, scores, 0), scores);  // off: the paper's per-point scores
   EXPECT_THROW(smoothed_scores(f, {1.0}, 0.1), std::invalid_argument);
+}
+
+TEST(DirectionMemory, NoPushNearbyTheWayAFailedOneWent) {
+  Fixture f = make_fixture();
+  LearnedPolicyConfig c;
+  c.face_memory = false;  // the failed push below records no normal anyway
+  const Action first = act(f, c, {});
+  const std::vector<FailedPush> failed{{first.push_point, first.push_direction}};
+  const Action second = act(f, c, failed);
+  EXPECT_NE(second.push_index, first.push_index);  // not even with the other sign: its own flow went that way
+  const bool far = (second.push_point - first.push_point).norm() > c.direction_memory_radius;
+  const double angle = std::acos(std::clamp<double>(second.push_direction.dot(first.push_direction), -1, 1)) * 180 / M_PI;
+  EXPECT_TRUE(far || angle > c.direction_memory_deg) << "distance " << (second.push_point - first.push_point).norm()
+                                                     << ", angle " << angle;
+  // Off: the other sign at the same point.
+  c.direction_memory_radius = 0;
+  const Action off = act(f, c, failed);
+  EXPECT_EQ(off.push_index, first.push_index);
 }

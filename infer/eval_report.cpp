@@ -84,13 +84,16 @@ const std::vector<TableSpec>& table_specs() {
 }
 
 struct Accumulator {
-  double sum = 0;
-  int n = 0;
-  std::vector<double> values;  // kept for the median
+  std::vector<double> values;  // the finite ones added
   void add(double x) {
-    if (std::isfinite(x)) sum += x, ++n, values.push_back(x);
+    if (std::isfinite(x)) values.push_back(x);
   }
-  double mean() const { return n ? sum / n : kNaN; }
+  int count() const { return static_cast<int>(values.size()); }
+  double mean() const {
+    double sum = 0;
+    for (double x : values) sum += x;
+    return values.empty() ? kNaN : sum / static_cast<double>(values.size());
+  }
   double median() const {  // the mean of the two middle values for an even count
     if (values.empty()) return kNaN;
     std::vector<double> v = values;
@@ -169,7 +172,7 @@ std::vector<ReportTable> build_report_tables(const std::vector<EpisodeScore>& sc
         for (const std::string& c : cats) {
           over_categories.add(per_category[c][k].mean());
           for (double x : per_category[c][k].values) pooled.add(x);
-          row.counts[k] += per_category[c][k].n;
+          row.counts[k] += per_category[c][k].count();
         }
         row.values[k] = spec.median ? pooled.median() : over_categories.mean();
       }
@@ -184,7 +187,7 @@ std::vector<ReportTable> build_report_tables(const std::vector<EpisodeScore>& sc
       for (const std::string& c : cats) {
         ReportRow row{split, c, std::vector<double>(m), std::vector<int>(m), paper_row(c)};
         for (size_t k = 0; k < m; ++k)
-          row.values[k] = per_category[c][k].value(spec.median), row.counts[k] = per_category[c][k].n;
+          row.values[k] = per_category[c][k].value(spec.median), row.counts[k] = per_category[c][k].count();
         t.rows.push_back(row);
       }
       t.rows.push_back(mean_row(split, cats));
@@ -223,8 +226,8 @@ std::string report_markdown(const std::vector<ReportTable>& tables, const std::v
     double max_s = 0;
     for (const EpisodeScore& s : scores)
       if (s.method == method) seconds.add(s.seconds_total), max_s = std::max(max_s, s.seconds_total);
-    md << "| " << method << " | " << seconds.n << " | " << format_value(seconds.mean(), 1) << " | "
-       << format_value(seconds.n ? max_s : kNaN, 1) << " |\n";
+    md << "| " << method << " | " << seconds.count() << " | " << format_value(seconds.mean(), 1) << " | "
+       << format_value(seconds.count() ? max_s : kNaN, 1) << " |\n";
   }
   if (!context.failed.empty()) {
     md << "\nFailed (not in the tables):\n\n";

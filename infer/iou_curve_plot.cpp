@@ -43,7 +43,12 @@ const char* curve_colour_name(int k) { return kColours[k % kNumColours].name; }
 core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int width, int height,
                             const std::vector<std::string>& names) {
   core::Image img(width, height, Eigen::Vector3f::Ones());
-  const int left = 40, right = 20, top = 20, bottom = 40;
+  // The legend: 95 px a method, in as many rows along the bottom as the width needs.
+  const int left = 40, right = 20, top = 20, legend_step = 95;
+  const int legend_items = static_cast<int>(std::min(names.size(), curves.size()));
+  const int per_row = std::max(1, (width - left) / legend_step);
+  const int legend_rows = std::max(1, (legend_items + per_row - 1) / per_row);
+  const int bottom = 26 + 14 * legend_rows;
   const core::Rgb8 ink{60, 60, 60};
   size_t steps = 1;
   for (const auto& c : curves) steps = std::max(steps, c.size());
@@ -61,9 +66,9 @@ core::Image plot_iou_curves(const std::vector<std::vector<double>>& curves, int 
     core::draw_text(img, static_cast<int>(px(static_cast<double>(t))) - 9, top + static_cast<int>(plot_h) + 6,
                     "t=" + std::to_string(t), ink, 1);
   core::draw_text(img, left, 4, "part iou (%) after each step", ink, 1);
-  for (size_t k = 0; k < names.size() && k < curves.size(); ++k) {  // legend, bottom row
-    const int x = left + static_cast<int>(k) * 95, y = height - 14;
-    draw_line(img, x, y + 3, x + 14, y + 3, curve_colour(static_cast<int>(k)), 1);
+  for (int k = 0; k < legend_items; ++k) {
+    const int x = left + (k % per_row) * legend_step, y = height - 14 * (legend_rows - k / per_row);
+    draw_line(img, x, y + 3, x + 14, y + 3, curve_colour(k), 1);
     core::draw_text(img, x + 18, y, names[k], ink, 1);
   }
   for (size_t k = 0; k < curves.size(); ++k) {

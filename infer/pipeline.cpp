@@ -36,7 +36,8 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
   history_ = step.history;
   frame_ = frame;
   if (step.has_joint && step.part_label >= 2) estimates_[step.part_label].push_back(step.joint);
-  if (have_last_action_ && !step.moved) failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal});
+  if (have_last_action_ && !step.moved)
+    failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal});
   have_last_action_ = false;
   return step;
 }

@@ -488,39 +488,50 @@ std::optional<Translation> HeuristicPerception::translation_of_change(const Chan
   if (static_cast<int>(vacated.size()) < config_.min_moved_points ||
       static_cast<int>(arrived.size()) < config_.min_moved_points)
     return std::nullopt;
-  // Coarse: the vacated points onto the arrived ones from the centroid shift and from steps along the grid axes
-  // (a drawer's vacated front and its arrived sides have different centroids).
-  const std::vector<OrientedPoint> coarse_src = subsample(vacated, kCoarsePoints);
-  const std::vector<OrientedPoint> coarse_dst = subsample(arrived, kCoarsePoints);
-  pcl::KdTreeFLANN<pcl::PointXYZ> coarse_tree;
-  coarse_tree.setInputCloud(xyz_cloud(coarse_dst));
-  std::vector<Eigen::Vector3d> starts = {centroid(coarse_dst) - centroid(coarse_src)};
-  for (int axis = 0; axis < 3; ++axis)
-    for (double d : {-0.5, -0.3, -0.15, 0.15, 0.3, 0.5}) starts.push_back(d * Eigen::Vector3d::Unit(axis));
-  // Refine each on the region around the change (where the part also slid along itself), scored by the share of
-  // the region it carries onto P_t.
-  pcl::KdTreeFLANN<pcl::PointXYZ> region_tree;
-  region_tree.setInputCloud(xyz_cloud(region_cur));
+  // Both ways: the vacated surface onto the arrived one (a drawer pulled out: its old front lands on the new one,
+  // beside the sides it uncovers) and the arrived surface back onto the vacated one (a drawer pushed in: most of
+  // what left goes out of sight, what arrived is all of the front). Each from the centroid shift and from steps
+  // along the grid axes (a drawer's vacated front and its arrived sides have different centroids), refined on the
+  // region around the change (where the part also slid along itself), scored by surface_explained_fraction.
   double best_score = 0;
   Eigen::Vector3d best = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& start : starts) {
-    const Eigen::Vector3d coarse = icp_translation(coarse_src, coarse_tree, coarse_dst, start, 8.0 * voxel,
-                                                   config_.icp_iterations);
-    const Eigen::Vector3d t = icp_translation(region_prev, region_tree, region_cur, coarse, 2.0 * voxel,
-                                              config_.icp_iterations);
-    const double score =
-        displaced_fraction(region_prev, region_tree, RigidMotion{Eigen::Matrix3d::Identity(), t}, voxel);
-    if (score > best_score) best_score = score, best = t;
+  for (const double sign : {1.0, -1.0}) {
+    const std::vector<OrientedPoint>& from = sign > 0 ? vacated : arrived;
+    const std::vector<OrientedPoint>& to = sign > 0 ? arrived : vacated;
+    const std::vector<OrientedPoint> coarse_src = subsample(from, kCoarsePoints);
+    const std::vector<OrientedPoint> coarse_dst = subsample(to, kCoarsePoints);
+    pcl::KdTreeFLANN<pcl::PointXYZ> coarse_tree, region_tree;
+    coarse_tree.setInputCloud(xyz_cloud(coarse_dst));
+    const std::vector<OrientedPoint>& region_from = sign > 0 ? region_prev : region_cur;
+    const std::vector<OrientedPoint>& region_to = sign > 0 ? region_cur : region_prev;
+    region_tree.setInputCloud(xyz_cloud(region_to));
+    std::vector<Eigen::Vector3d> starts = {centroid(coarse_dst) - centroid(coarse_src)};
+    for (int axis = 0; axis < 3; ++axis)
+      for (double d : {-0.5, -0.3, -0.15, 0.15, 0.3, 0.5}) starts.push_back(d * Eigen::Vector3d::Unit(axis));
+    for (const Eigen::Vector3d& start : starts) {
+      const Eigen::Vector3d coarse = icp_translation(coarse_src, coarse_tree, coarse_dst, start, 8.0 * voxel,
+                                                     config_.icp_iterations);
+      const Eigen::Vector3d t =
+          sign * icp_translation(region_from, region_tree, region_to, coarse, 2.0 * voxel, config_.icp_iterations);
+      const double score = surface_explained_fraction(change, RigidMotion{Eigen::Matrix3d::Identity(), t});
+      if (score > best_score) best_score = score, best = t;
+    }
   }
   if (best_score == 0 || best.norm() < config_.min_motion) return std::nullopt;
   return Translation{best, best_score};
 }
 
-double HeuristicPerception::explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const {
+double HeuristicPerception::surface_explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const {
   if (change.vacated.empty() || change.arrived.empty()) return 0;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(xyz_cloud(change.region_cur));
-  return displaced_fraction(change.region_prev, tree, motion, Grid(grid_).size);
+  const double voxel = Grid(grid_).size;
+  pcl::KdTreeFLANN<pcl::PointXYZ> cur, prev;
+  cur.setInputCloud(xyz_cloud(change.region_cur));
+  prev.setInputCloud(xyz_cloud(change.region_prev));
+  RigidMotion inverse;
+  inverse.rotation = motion.rotation.transpose();
+  inverse.translation = -(inverse.rotation * motion.translation);
+  return std::max(displaced_fraction(change.vacated, cur, motion, voxel),
+                  displaced_fraction(change.arrived, prev, inverse, voxel));
 }
 
 }  // namespace sfa::infer

@@ -64,7 +64,7 @@ struct ChangeRegion {
   std::vector<OrientedPoint> vacated, arrived, region_prev, region_cur;
 };
 
-// A translation-only registration of a step's change and its score (HeuristicPerception::explained_fraction).
+// A translation-only registration of a step's change and its score (HeuristicPerception::surface_explained_fraction).
 struct Translation {
   Eigen::Vector3d translation;
   double score = 0;
@@ -80,14 +80,18 @@ class HeuristicPerception final : public Perception {
   ChangeRegion change_region(const Frame& prev, const Frame& cur) const;
 
   // The translation alone that best carries the changed surface onto P_t (a drawer, a sliding lid):
-  // translation-only ICP from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid axis, refined
-  // on the region and scored by explained_fraction (the identity scores 0). nullopt when fewer than
+  // translation-only ICP both ways (vacated onto arrived, and arrived back onto vacated, negated: a drawer pushed
+  // in leaves much and shows little) from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid
+  // axis, refined on the region and scored by surface_explained_fraction (the identity scores 0). nullopt when fewer than
   // `min_moved_points` changed on either side or no candidate moves any point onto P_t.
   std::optional<Translation> translation_of_change(const ChangeRegion& change) const;
 
-  // The share of change.region_prev that `motion` displaces by more than a voxel onto change.region_cur: the score
-  // translation_of_change maximises, for any motion.
-  double explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const;
+  // The larger of: the share of change.vacated that `motion` displaces by more than a voxel onto change.region_cur,
+  // and the share of change.arrived that its inverse displaces so onto change.region_prev. Only the changed surface
+  // counts, not the static points around it (a drawer front rotated onto the drawer's floor also lands the table's
+  // front around it on surface; a slide does not), and the side that stays in view counts (pulled out: the old
+  // front; pushed in: the new front).
+  double surface_explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const;
 
  private:
   models::VoxelGrid grid_;

@@ -119,6 +119,24 @@ int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& c
   return fresh;
 }
 
+Tensor kept_history(const Tensor& history_prev, const Tensor& history) {
+  const int64_t vol = history.numel() / models::kHistoryChannels;
+  Tensor out = history_prev.clone();
+  float* h = out.data<float>();
+  const float* net = history.data<float>();
+  const Tensor prev_labels = argmax(history_prev, 0);
+  const int64_t* before = prev_labels.data<int64_t>();
+  for (int64_t x = 0; x < vol; ++x)
+    if (before[x] == 0)
+      for (int c = 0; c < models::kHistoryChannels; ++c) h[c * vol + x] = net[c * vol + x];
+  return out;
+}
+
+PerceptionStep LearnedPerception::keep_history(const Tensor& history_prev, PerceptionStep& step) const {
+  if (config_.keep_history_without_motion && !config_.zero_history) step.history = kept_history(history_prev, step.history);
+  return step;
+}
+
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   NoGrad no_grad;
   const models::VoxelGrid& grid = aggregation_->config().grid;
@@ -130,7 +148,7 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
 
   const OccupancyChange change = occupancy_change(prev.voxels, cur.voxels);
   step.moved = change.changed_fraction() >= config_.min_changed_fraction;
-  if (!step.moved) return step;
+  if (!step.moved) return keep_history(history_prev, step);
 
   Tensor labels = argmax(step.history, 0);  // [v, v, v]
   int64_t count[models::kHistoryChannels] = {0};
@@ -139,7 +157,7 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   int best = -1;
   for (int l = 2; l < models::kHistoryChannels; ++l)
     if (count[l] >= config_.min_part_voxels && (best < 0 || count[l] > count[best])) best = l;
-  if (best < 0) return step;
+  if (best < 0) return keep_history(history_prev, step);
   if (config_.moved_part == MovedPart::Vacated)
     best = split_new_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels);
   step.part_label = best;
@@ -167,9 +185,8 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   j.prismatic_probability = e.prismatic_probability;
   j.type = e.prismatic_probability > 0.5 ? kPrismatic : kRevolute;
   j.axis = Eigen::Vector3d(e.axis[0], e.axis[1], e.axis[2]).normalized();
-  if (j.type == kRevolute) {
-    j.pivot = Eigen::Vector3d(e.pivot[0], e.pivot[1], e.pivot[2]);
-  } else {  // a prismatic joint has no line: its "pivot" is the part's centre
+  // A prismatic joint has no line: its "pivot" is the part's centre.
+  auto part_centre = [&]() {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     int64_t n = 0;
     const double size = grid.voxel_size();
@@ -179,20 +196,23 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
                              grid.min[2] + (x % v + 0.5) * size);
         ++n;
       }
-    j.pivot = c / static_cast<double>(n);
-  }
+    return Eigen::Vector3d(c / static_cast<double>(n));
+  };
+  j.pivot = j.type == kRevolute ? Eigen::Vector3d(e.pivot[0], e.pivot[1], e.pivot[2]) : part_centre();
   if (config_.joint_readout == JointReadout::Hybrid && g.has_joint) {
     // The registration's joint, unless the net says prismatic and a translation alone explains the change about
     // as well as the registration's rotation does: a drawer sliding along itself fits a spurious rotation.
     const ChangeRegion change = j.type == kPrismatic && g.joint.type == kRevolute ? geometric_.change_region(prev, cur)
                                                                                   : ChangeRegion{};
     const std::optional<Translation> t = geometric_.translation_of_change(change);
-    if (!t || t->score < kTranslationScoreShare * geometric_.explained_fraction(change, motion_of(g.joint))) {
+    if (!t || t->score < kTranslationScoreShare * geometric_.surface_explained_fraction(change, motion_of(g.joint))) {
       step.joint = g.joint;
       step.joint.prismatic_probability = e.prismatic_probability;
       return step;
     }
-    j.axis = t->translation.normalized();  // prismatic, pivot = the part's centre (above)
+    j.type = kPrismatic;
+    j.axis = t->translation.normalized();
+    j.pivot = part_centre();
   }
 
   // The part's points at t that appeared at t: the moved surface.

@@ -22,7 +22,7 @@ namespace sfa::infer {
 //    axis; the net's estimate when the registration finds no motion;
 //  * Hybrid: the registration's joint, unless JointNet says prismatic (its mean probability over the part) where
 //    the registration found a rotation and a translation alone (HeuristicPerception::translation_of_change)
-//    explains at least kTranslationScoreShare of what the rotation does (explained_fraction): then prismatic along
+//    explains at least kTranslationScoreShare of what the rotation does (surface_explained_fraction): then prismatic along
 //    that translation. The rigid registration of a drawer sliding along itself finds a spurious rotation, which the
 //    geometric read-out took for a hinge.
 enum class JointReadout { Net, Geometric, Hybrid };
@@ -54,6 +54,9 @@ struct LearnedPerceptionConfig {
   bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
   JointReadout joint_readout = JointReadout::Hybrid;  // measured best of the three (docs/infer.md)
   MovedPart moved_part = MovedPart::Vacated;
+  // When no tracked part is seen moving, H_t = H_{t-1} (the net's output only on voxels H_{t-1} had free) instead
+  // of the net's H_t: nothing moved, so there is nothing to relabel (docs/infer.md "keep the history").
+  bool keep_history_without_motion = true;
 };
 
 // Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).
@@ -66,6 +69,9 @@ struct OccupancyChange {
 };
 OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels);
 
+// H_{t-1} with the net's H_t on the voxels H_{t-1} gives free (label 0): keep_history_without_motion.
+Tensor kept_history(const Tensor& history_prev, const Tensor& history);
+
 class LearnedPerception : public Perception {
  public:
   LearnedPerception(std::shared_ptr<models::AggregationNet> aggregation, std::shared_ptr<models::JointNet> joint,
@@ -76,6 +82,7 @@ class LearnedPerception : public Perception {
  private:
   std::shared_ptr<models::AggregationNet> aggregation_;
   std::shared_ptr<models::JointNet> joint_;
+  PerceptionStep keep_history(const Tensor& history_prev, PerceptionStep& step) const;
   LearnedPerceptionConfig config_;
   HeuristicPerception geometric_;
 };

@@ -203,16 +203,57 @@ TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
   RecordProperty("translation", std::to_string(t.x()) + " " + std::to_string(t.y()) + " " + std::to_string(t.z()));
   EXPECT_LT(axis_angle_error_deg(t, pull_by), 3.0) << t.transpose();
   EXPECT_NEAR(t.norm(), pull_by.norm(), 0.04);
-  // Its score is explained_fraction of that translation, and the true pull explains about as much.
+  // Its score is surface_explained_fraction of that translation: most of the surface that left lands on what
+  // arrived, and the true pull explains about as much.
   RigidMotion pull, none;
   pull.translation = pull_by;
   const RigidMotion found_motion{Eigen::Matrix3d::Identity(), t};
-  EXPECT_DOUBLE_EQ(found->score, heuristic.explained_fraction(change, found_motion));
-  EXPECT_NEAR(heuristic.explained_fraction(change, pull), found->score, 0.1);
-  EXPECT_GT(found->score, 0.2);
-  EXPECT_EQ(heuristic.explained_fraction(change, none), 0.0);  // the identity displaces nothing
+  EXPECT_DOUBLE_EQ(found->score, heuristic.surface_explained_fraction(change, found_motion));
+  EXPECT_NEAR(heuristic.surface_explained_fraction(change, pull), found->score, 0.1);
+  EXPECT_GT(found->score, 0.6);
+  EXPECT_EQ(heuristic.surface_explained_fraction(change, none), 0.0);  // the identity displaces nothing
+  // The pull the other way round (the drawer pushed back in) is found as the opposite translation.
+  const ChangeRegion back = heuristic.change_region(s.after, s.before);
+  const std::optional<Translation> pushed = heuristic.translation_of_change(back);
+  ASSERT_TRUE(pushed.has_value());
+  EXPECT_LT(axis_angle_error_deg(pushed->translation, pull_by), 3.0) << pushed->translation.transpose();
+  EXPECT_LT(pushed->translation.dot(pull_by), 0.0);
+  EXPECT_NEAR(pushed->translation.norm(), pull_by.norm(), 0.04);
   // Nothing moved: no translation.
   EXPECT_FALSE(heuristic.translation_of_change(heuristic.change_region(s.before, s.before)).has_value());
+}
+
+// surface_explained_fraction on hand-made points (48^3 grid: a voxel is 0.0625, the points 0.1 apart): the
+// larger of the vacated share a motion puts onto the region at t and the arrived share its inverse puts back.
+TEST(HeuristicPerception, SurfaceExplainedFractionCountsTheChangedSurface) {
+  models::VoxelGrid grid;
+  grid.resolution = 48;
+  const HeuristicPerception heuristic(grid);
+  auto row = [](float x, float z) {
+    std::vector<OrientedPoint> out(10);
+    for (int i = 0; i < 10; ++i) out[i].position = Vector3f(x, 0.1f * i, z);
+    return out;
+  };
+  auto join = [](std::vector<OrientedPoint> a, const std::vector<OrientedPoint>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  ChangeRegion c;
+  c.vacated = join(row(0, 0), row(0, 0.5f));  // 20 points left; half of them go out of sight
+  c.arrived = row(0.5f, 0);                   // 10 arrived: the first row moved by +0.5 in x
+  c.region_prev = join(c.vacated, row(-0.8f, 0));  // static points around the change count for neither side
+  c.region_cur = join(c.arrived, row(-0.8f, 0));
+  RigidMotion slide, short_slide, none;
+  slide.translation = Vector3d(0.5, 0, 0);
+  short_slide.translation = Vector3d(0.25, 0, 0);
+  // Forward: 10 of the 20 vacated points land on the arrived row (0.5); back: all 10 arrived ones (1.0).
+  EXPECT_DOUBLE_EQ(heuristic.surface_explained_fraction(c, slide), 1.0);
+  EXPECT_DOUBLE_EQ(heuristic.surface_explained_fraction(c, short_slide), 0.0);
+  EXPECT_DOUBLE_EQ(heuristic.surface_explained_fraction(c, none), 0.0);
+  c.arrived = join(c.arrived, row(0.5f, 0.9f));  // 10 more arrived that no motion of these brings: back 0.5
+  c.region_cur = join(c.arrived, row(-0.8f, 0));
+  EXPECT_DOUBLE_EQ(heuristic.surface_explained_fraction(c, slide), 0.5);
+  EXPECT_DOUBLE_EQ(heuristic.surface_explained_fraction(ChangeRegion{}, slide), 0.0);  // nothing changed
 }
 
 TEST(HeuristicPerception, NothingMovedKeepsTheHistory) {

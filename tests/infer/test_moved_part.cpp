@@ -120,3 +120,21 @@ TEST(MovedPart, RuleNames) {
   EXPECT_EQ(parse_joint_readout("hybrid"), JointReadout::Hybrid);
   EXPECT_STREQ(joint_readout_name(JointReadout::Hybrid), "hybrid");
 }
+
+// keep_history_without_motion (infer/learned_perception.h kept_history): H_{t-1} stays where it knew something;
+// the net's H_t fills only the voxels H_{t-1} had free.
+TEST(KeptHistory, TheNetFillsOnlyWhatWasFree) {
+  std::vector<int> before(kVol, 0), net(kVol, 0);
+  before[at(0, 0, 0)] = 1, before[at(1, 0, 2)] = 2;  // base, part 2, the rest free
+  net[at(0, 0, 0)] = 2, net[at(1, 0, 2)] = 1;        // the net relabels both known voxels
+  net[at(3, 3, 3)] = 1, net[at(4, 4, 4)] = 3;        // and says something about two free ones
+  Tensor soft = history_of(net);
+  soft.data<float>()[0 * kVol + at(5, 5, 5)] = 0.25f;  // a soft value on a free voxel is taken as it is
+  const std::vector<float> out = kept_history(history_of(before), soft).to_vector<float>();
+  const std::vector<float> prev = history_of(before).to_vector<float>(), fill = soft.to_vector<float>();
+  for (int64_t x = 0; x < kVol; ++x)
+    for (int64_t c = 0; c < kChannels; ++c)
+      ASSERT_EQ(out[c * kVol + x], before[x] != 0 ? prev[c * kVol + x] : fill[c * kVol + x]) << x << " " << c;
+  EXPECT_EQ(out[2 * kVol + at(1, 0, 2)], 1.0f);  // part 2 stays part 2
+  EXPECT_EQ(out[3 * kVol + at(4, 4, 4)], 1.0f);  // a free voxel takes the net's label
+}

@@ -22,6 +22,7 @@ void add_eval_command(CLI::App& app) {
   auto methods = std::make_shared<std::string>();
   auto readout = std::make_shared<std::string>(infer::joint_readout_name(job->joint_readout));
   auto moved_part = std::make_shared<std::string>(infer::moved_part_name(job->moved_part));
+  auto history = std::make_shared<std::string>(job->history_update);
   for (const std::string& m : infer::eval_default_methods()) *methods += (methods->empty() ? "" : ",") + m;
   cmd->add_option("--objects", job->objects,
                   "procedural:unseen (the 7 held-out categories) | procedural:train (new instances of the 10 "
@@ -54,22 +55,29 @@ void add_eval_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--moved-part", *moved_part,
                   "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "
-                  "net's part stayed; docs/infer.md)")
+                  "net's part stayed) | carried (first the known part that left, then vacated; docs/infer.md)")
+      ->capture_default_str();
+  cmd->add_option("--history-update", *history,
+                  "how H_t is made: net (the aggregation net's output every step, the paper) | geometric (H_{t-1} "
+                  "kept when nothing moved, the moved part's voxels carried along its joint; docs/infer.md)")
       ->capture_default_str();
   cmd->add_option("--threads", job->threads, "objects evaluated in parallel (0: OpenMP default)")
       ->capture_default_str()
       ->check(whole_number_range(0, 1024));
   cmd->add_flag("--quiet", [job](int64_t) { job->progress = false; }, "no progress lines");
-  cmd->callback([job, weights, methods, readout, moved_part] {
+  cmd->callback([job, weights, methods, readout, moved_part, history] {
     job->methods = infer::parse_eval_methods(*methods);
     job->joint_readout = infer::parse_joint_readout(*readout);
     job->moved_part = infer::parse_moved_part(*moved_part);
+    infer::LearnedPerceptionConfig check;
+    infer::set_history_update(check, *history);  // throws on an unknown name
+    job->history_update = *history;
     job->weights_dir = weights->empty() ? infer::default_weights_dir() : std::filesystem::path(*weights);
     std::ostringstream line;  // the options as they took effect, for the report
     line << "sfa eval --objects " << job->objects << " --count " << job->count << " --weights "
          << job->weights_dir.string() << " --steps " << job->steps << " --seed " << job->seed << " --out "
          << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads << " --joint-readout " << *readout
-         << " --moved-part " << *moved_part;
+         << " --moved-part " << *moved_part << " --history-update " << *history;
     if (!job->datagen_config.empty()) line << " --datagen-config " << job->datagen_config.string();
     job->command_line = line.str();
     const infer::EvalSummary s = infer::run_eval_job(*job);

@@ -69,7 +69,7 @@ std::string job_text(const EvalJob& job) {
   s << "objects: " << job.objects << "\nseed: " << job.seed << "\nsteps: " << job.steps
     << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string()
     << "\njoint_readout: " << joint_readout_name(job.joint_readout)
-    << "\nmoved_part: " << moved_part_name(job.moved_part) << "\n";
+    << "\nmoved_part: " << moved_part_name(job.moved_part) << "\nhistory_update: " << job.history_update << "\n";
   return s.str();
 }
 
@@ -99,9 +99,11 @@ std::vector<std::string> parse_eval_methods(const std::string& list) {
   std::string name;
   while (std::getline(in, name, ',')) {
     const auto& known = eval_method_names();
-    if (std::find(known.begin(), known.end(), name) == known.end())
-      throw std::invalid_argument("--methods: unknown method '" + name +
-                                  "' (known: sfa, gt-act, random-act, no-history, heuristic, no-memory, normal-push, flow-push, gt-hold, far-hold, draw-hold)");
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      throw std::invalid_argument("--methods: unknown method '" + name + "' (known: " + list + ")");
+    }
     if (std::find(out.begin(), out.end(), name) != out.end())
       throw std::invalid_argument("--methods: '" + name + "' given twice");
     out.push_back(name);
@@ -124,6 +126,7 @@ EvalSummary run_eval_job(const EvalJob& job) {
   base.quiet = true;
   base.pipeline.perception.joint_readout = job.joint_readout;
   base.pipeline.perception.moved_part = job.moved_part;
+  set_history_update(base.pipeline.perception, job.history_update);
 
   fs::create_directories(job.out_dir);
   const fs::path job_file = job.out_dir / "job.json";

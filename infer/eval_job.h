@@ -36,6 +36,7 @@ struct EvalJob {
   std::vector<std::string> methods;      // empty = all
   JointReadout joint_readout = LearnedPerceptionConfig{}.joint_readout;  // of the learned perception's methods
   MovedPart moved_part = LearnedPerceptionConfig{}.moved_part;
+  std::string history_update = history_update_name(LearnedPerceptionConfig{});  // net | geometric
   int threads = 0;                       // 0: OpenMP default
   bool progress = true;
   std::string command_line;              // printed into the report

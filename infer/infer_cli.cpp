@@ -21,6 +21,7 @@ void add_infer_command(CLI::App& app) {
   const infer::LearnedPerceptionConfig defaults;
   auto readout = std::make_shared<std::string>(infer::joint_readout_name(defaults.joint_readout));
   auto moved_part = std::make_shared<std::string>(infer::moved_part_name(defaults.moved_part));
+  auto history = std::make_shared<std::string>(infer::history_update_name(defaults));
   cmd->add_option("--object", job->object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)");
   cmd->add_option("--procedural", job->procedural_category,
                   "generate a procedural object of this category instead (see `sfa objects categories`)");
@@ -39,15 +40,20 @@ void add_infer_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--moved-part", *moved_part,
                   "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "
-                  "net's part stayed; docs/infer.md)")
+                  "net's part stayed) | carried (first the known part that left, then vacated; docs/infer.md)")
+      ->capture_default_str();
+  cmd->add_option("--history-update", *history,
+                  "how H_t is made: net (the aggregation net's output every step, the paper) | geometric (H_{t-1} "
+                  "kept when nothing moved, the moved part's voxels carried along its joint; docs/infer.md)")
       ->capture_default_str();
   cmd->add_option("--seed", job->episode.seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--out", job->out_dir, "output folder")->capture_default_str();
   cmd->add_flag("--quiet", job->quiet, "no progress lines");
-  cmd->callback([job, policy, weights, readout, moved_part] {
+  cmd->callback([job, policy, weights, readout, moved_part, history] {
     job->episode.policy = infer::parse_policy(*policy);
     job->episode.pipeline.perception.joint_readout = infer::parse_joint_readout(*readout);
     job->episode.pipeline.perception.moved_part = infer::parse_moved_part(*moved_part);
+    infer::set_history_update(job->episode.pipeline.perception, *history);
     job->weights_dir = weights->empty() ? infer::default_weights_dir() : std::filesystem::path(*weights);
     infer::run_infer_job(*job);
     std::printf("wrote %s/model.urdf, meshes/, steps.json, result.png\n", job->out_dir.string().c_str());

@@ -75,13 +75,41 @@ LearnedPerception::LearnedPerception(std::shared_ptr<models::AggregationNet> agg
   if (!joint_) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
 }
 
-const char* moved_part_name(MovedPart m) { return m == MovedPart::Net ? "net" : "vacated"; }
+void set_history_update(LearnedPerceptionConfig& config, const std::string& name) {
+  if (name != "net" && name != "geometric")
+    throw std::invalid_argument("unknown history update '" + name + "' (net or geometric)");
+  config.keep_history_without_motion = config.carry_part = name == "geometric";
+}
+
+const char* history_update_name(const LearnedPerceptionConfig& config) {
+  if (config.keep_history_without_motion && config.carry_part) return "geometric";
+  if (!config.keep_history_without_motion && !config.carry_part) return "net";
+  return "mixed";
+}
+
+const char* moved_part_name(MovedPart m) {
+  return m == MovedPart::Net ? "net" : m == MovedPart::Vacated ? "vacated" : "carried";
+}
 
 MovedPart parse_moved_part(const std::string& name) {
   if (name == "net") return MovedPart::Net;
   if (name == "vacated") return MovedPart::Vacated;
-  throw std::invalid_argument("unknown moved-part rule '" + name + "' (net or vacated)");
+  if (name == "carried") return MovedPart::Carried;
+  throw std::invalid_argument("unknown moved-part rule '" + name + "' (net, vacated or carried)");
 }
+
+namespace {
+// The voxels the net newly gives `from` (labelled otherwise at t-1) move to `to`: their two channels swapped.
+void relabel_new_voxels(const int64_t* before, int from, int to, int64_t vol, Tensor& history, Tensor& labels) {
+  float* h = history.data<float>();
+  int64_t* now = labels.data<int64_t>();
+  for (int64_t x = 0; x < vol; ++x)
+    if (now[x] == from && before[x] != from) {
+      std::swap(h[from * vol + x], h[to * vol + x]);
+      now[x] = to;
+    }
+}
+}  // namespace
 
 int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
                    Tensor& history, Tensor& labels) {
@@ -108,14 +136,8 @@ int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& c
   for (int l = 2; l < models::kHistoryChannels && fresh < 0; ++l)
     if (size[l] < min_voxels) fresh = l;
   if (fresh < 0) return label;  // every channel taken: the net's label stays
-  // The voxels the net newly gives `label` are the new part's: swap their two channels' probabilities.
-  float* h = history.data<float>();
-  int64_t* now = labels.data<int64_t>();
-  for (int64_t x = 0; x < vol; ++x)
-    if (now[x] == label && before[x] != label) {
-      std::swap(h[label * vol + x], h[fresh * vol + x]);
-      now[x] = fresh;
-    }
+  // The voxels the net newly gives `label` are the new part's.
+  relabel_new_voxels(before, label, fresh, vol, history, labels);
   return fresh;
 }
 
@@ -137,7 +159,75 @@ PerceptionStep LearnedPerception::keep_history(const Tensor& history_prev, Perce
   return step;
 }
 
+void carry_part_voxels(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label,
+                       const RigidMotion& motion, const models::VoxelGrid& grid, Tensor& history) {
+  const float* occ_prev = prev.voxels.data<float>();
+  const Tensor prev_labels = argmax(history_prev, 0);
+  const int64_t* before = prev_labels.data<int64_t>();
+  const float* occ_cur = cur.voxels.data<float>();
+  const int64_t v = grid.resolution, vol = v * v * v;
+  const double size = grid.voxel_size();
+  const Tensor now_labels = argmax(history, 0);
+  const int64_t* now = now_labels.data<int64_t>();
+  std::vector<int64_t> targets;
+  for (int64_t x = 0; x < vol; ++x) {
+    if (before[x] != label) continue;
+    const Eigen::Vector3d c(grid.min[0] + (x / (v * v) + 0.5) * size, grid.min[1] + ((x / v) % v + 0.5) * size,
+                            grid.min[2] + (x % v + 0.5) * size);
+    const Eigen::Vector3d m = motion.rotation * c + motion.translation;
+    int64_t idx[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor((m[a] - grid.min[a]) / size);
+      inside = inside && f >= 0 && f < static_cast<double>(v);
+      idx[a] = inside ? static_cast<int64_t>(f) : 0;
+    }
+    if (!inside) continue;
+    const int64_t y = (idx[0] * v + idx[1]) * v + idx[2];
+    if (occ_cur[y] > 0 && occ_prev[y] <= 0 && now[y] <= 1) targets.push_back(y);
+  }
+  float* h = history.data<float>();
+  for (int64_t y : targets)
+    for (int c = 0; c < models::kHistoryChannels; ++c) h[c * vol + y] = c == label ? 1.0f : 0.0f;
+}
+
+int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
+                 Tensor& history, Tensor& labels) {
+  const Tensor prev_labels = argmax(history_prev, 0);
+  const int64_t* before = prev_labels.data<int64_t>();
+  const float* occ_prev = prev.voxels.data<float>();  // channel 0: occupancy
+  const float* occ_cur = cur.voxels.data<float>();
+  const int64_t vol = prev_labels.numel();
+  int64_t size[models::kHistoryChannels] = {0}, visible[models::kHistoryChannels] = {0},
+          left[models::kHistoryChannels] = {0};
+  for (int64_t x = 0; x < vol; ++x) {
+    ++size[before[x]];
+    if (occ_prev[x] > 0) {
+      ++visible[before[x]];
+      left[before[x]] += occ_cur[x] <= 0;
+    }
+  }
+  int moved = -1;
+  for (int l = 2; l < models::kHistoryChannels; ++l) {
+    const bool known = size[l] >= min_voxels;
+    const bool went = left[l] >= min_voxels && static_cast<double>(left[l]) >= kStayedVacatedFraction * visible[l];
+    if (known && went && (moved < 0 || left[l] > left[moved])) moved = l;
+  }
+  // More base than part left: the part was hidden (by the one that moved in front of it), not moved.
+  if (moved >= 0 && left[moved] <= left[1]) moved = -1;
+  if (moved >= 0 && moved != label) relabel_new_voxels(before, label, moved, vol, history, labels);
+  return moved;
+}
+
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
+  PerceptionStep step = update_part(history_prev, prev, cur);
+  if (config_.carry_part && !config_.zero_history && step.has_joint && step.part_label >= 2)
+    carry_part_voxels(history_prev, prev, cur, step.part_label, motion_of(step.joint), aggregation_->config().grid,
+                      step.history);
+  return step;
+}
+
+PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   NoGrad no_grad;
   const models::VoxelGrid& grid = aggregation_->config().grid;
   const int64_t v = grid.resolution, vol = v * v * v;
@@ -158,7 +248,11 @@ PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame
   for (int l = 2; l < models::kHistoryChannels; ++l)
     if (count[l] >= config_.min_part_voxels && (best < 0 || count[l] > count[best])) best = l;
   if (best < 0) return keep_history(history_prev, step);
-  if (config_.moved_part == MovedPart::Vacated)
+  const int carried = config_.moved_part == MovedPart::Carried
+                          ? carried_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels)
+                          : -1;
+  if (carried >= 0) best = carried;
+  else if (config_.moved_part != MovedPart::Net)
     best = split_new_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels);
   step.part_label = best;
   const int64_t* lab = labels.data<int64_t>();

@@ -37,9 +37,13 @@ constexpr double kTranslationScoreShare = 0.8;
 //    often base (1) than that part at t-1 — in which case an undiscovered part moved and its voxels (those the net
 //    newly labels so) get the first unused label. The shipped aggregation net gives nearly every moving part the
 //    first discovered label, so a second drawer or temple merged into the first.
-enum class MovedPart { Net, Vacated };
+//  * Carried (this project's deviation, the default): first, the known part that left — the label >= 2 of most of
+//    the voxels that left at t, if at least kStayedVacatedFraction of its voxels visible at t-1 did and more of
+//    its voxels left than base ones — is the part that moved, and the voxels the net newly gives its own label take that part's; otherwise the Vacated rule. A
+//    door closing again after a rack was pulled got the rack's label, a drawer pushed back in a new one.
+enum class MovedPart { Net, Vacated, Carried };
 const char* moved_part_name(MovedPart m);
-MovedPart parse_moved_part(const std::string& name);  // "net" | "vacated"; throws otherwise
+MovedPart parse_moved_part(const std::string& name);  // "net" | "vacated" | "carried"; throws otherwise
 constexpr double kStayedVacatedFraction = 0.2;
 
 // The Vacated rule on H_t (`history` [7, v, v, v], its argmax `labels` [v, v, v]) for the net's `label`: returns
@@ -48,15 +52,34 @@ constexpr double kStayedVacatedFraction = 0.2;
 int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
                    Tensor& history, Tensor& labels);
 
+// The first half of the Carried rule: the known part (>= `min_voxels` voxels in argmax H_{t-1}, at least
+// `min_voxels` of them and kStayedVacatedFraction of those visible at t-1 left at t) with the most voxels that left,
+// or -1 when none did or more base voxels than its own left (then it was hidden, not moved). When it is not the net's `label`, the voxels the net newly gives `label` move to it in
+// `history` and `labels` (their two channels swapped).
+int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
+                 Tensor& history, Tensor& labels);
+
+// carry_part: the voxels argmax H_{t-1} gives `label`, moved by `motion` (voxel centres), that land on a voxel
+// newly occupied at t (occupied in `cur`, free in `prev`) which argmax `history` (H_t) calls base or free become
+// one-hot `label` in `history`. Only newly occupied voxels: a joint estimate that is off then cannot take the
+// base's static surface.
+void carry_part_voxels(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label,
+                       const RigidMotion& motion, const models::VoxelGrid& grid, Tensor& history);
+
 struct LearnedPerceptionConfig {
   double min_changed_fraction = 0.02;
   int min_part_voxels = 4;
   bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
   JointReadout joint_readout = JointReadout::Hybrid;  // measured best of the three (docs/infer.md)
-  MovedPart moved_part = MovedPart::Vacated;
+  MovedPart moved_part = MovedPart::Carried;
   // When no tracked part is seen moving, H_t = H_{t-1} (the net's output only on voxels H_{t-1} had free) instead
   // of the net's H_t: nothing moved, so there is nothing to relabel (docs/infer.md "keep the history").
   bool keep_history_without_motion = true;
+  // Once the step's joint is known, the voxels H_{t-1} gives the moved part are carried along the joint's motion
+  // (rotation by its amount about the axis through the pivot, or translation by it along the axis), and those that
+  // land on a voxel occupied at t which H_t calls base or free take the part's label (docs/infer.md "carry the
+  // part"): a door closing again looks like the base's front to the aggregation net.
+  bool carry_part = true;
 };
 
 // Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).
@@ -68,6 +91,11 @@ struct OccupancyChange {
   }
 };
 OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels);
+
+// How H_t is made from the aggregation net's output: "net" (the paper: H_t is the net's, every step) or
+// "geometric" (the default: keep_history_without_motion and carry_part on). Throws on another name.
+void set_history_update(LearnedPerceptionConfig& config, const std::string& name);
+const char* history_update_name(const LearnedPerceptionConfig& config);  // "net" | "geometric" | "mixed"
 
 // H_{t-1} with the net's H_t on the voxels H_{t-1} gives free (label 0): keep_history_without_motion.
 Tensor kept_history(const Tensor& history_prev, const Tensor& history);
@@ -83,6 +111,7 @@ class LearnedPerception : public Perception {
   std::shared_ptr<models::AggregationNet> aggregation_;
   std::shared_ptr<models::JointNet> joint_;
   PerceptionStep keep_history(const Tensor& history_prev, PerceptionStep& step) const;
+  PerceptionStep update_part(const Tensor& history_prev, const Frame& prev, const Frame& cur);
   LearnedPerceptionConfig config_;
   HeuristicPerception geometric_;
 };

@@ -117,6 +117,15 @@ TEST(MovedPart, RuleNames) {
   EXPECT_EQ(parse_moved_part("vacated"), MovedPart::Vacated);
   EXPECT_STREQ(moved_part_name(MovedPart::Vacated), "vacated");
   EXPECT_THROW(parse_moved_part("votes"), std::invalid_argument);
+  LearnedPerceptionConfig c;
+  EXPECT_STREQ(history_update_name(c), "geometric");  // the default
+  set_history_update(c, "net");
+  EXPECT_FALSE(c.keep_history_without_motion);
+  EXPECT_FALSE(c.carry_part);
+  EXPECT_STREQ(history_update_name(c), "net");
+  c.carry_part = true;
+  EXPECT_STREQ(history_update_name(c), "mixed");
+  EXPECT_THROW(set_history_update(c, "kept"), std::invalid_argument);
   EXPECT_EQ(parse_joint_readout("hybrid"), JointReadout::Hybrid);
   EXPECT_STREQ(joint_readout_name(JointReadout::Hybrid), "hybrid");
 }
@@ -137,4 +146,80 @@ TEST(KeptHistory, TheNetFillsOnlyWhatWasFree) {
       ASSERT_EQ(out[c * kVol + x], before[x] != 0 ? prev[c * kVol + x] : fill[c * kVol + x]) << x << " " << c;
   EXPECT_EQ(out[2 * kVol + at(1, 0, 2)], 1.0f);  // part 2 stays part 2
   EXPECT_EQ(out[3 * kVol + at(4, 4, 4)], 1.0f);  // a free voxel takes the net's label
+}
+
+// The Carried rule's first half (carried_part): two known parts, 2 at i = 1 and 3 at i = 4 (k = 2); one leaves for
+// k = 3 and the net labels its arrival 2, as the shipped net labels most moving parts.
+namespace {
+Scene two_known_parts(int moving_label) {
+  std::vector<int> before(kVol, 0), after(kVol, 0);
+  std::vector<int64_t> occ_prev, occ_cur;
+  for (int i = 0; i < kV; ++i)
+    for (int j = 0; j < kV; ++j) before[at(i, j, 0)] = after[at(i, j, 0)] = 1, occ_prev.push_back(at(i, j, 0)),
+                                 occ_cur.push_back(at(i, j, 0));
+  for (int j = 0; j < 5; ++j) {
+    before[at(1, j, 2)] = 2, before[at(4, j, 2)] = 3;
+    occ_prev.push_back(at(1, j, 2)), occ_prev.push_back(at(4, j, 2));
+    const int moving_i = moving_label == 2 ? 1 : 4, still_i = moving_label == 2 ? 4 : 1;
+    occ_cur.push_back(at(moving_i, j, 3)), occ_cur.push_back(at(still_i, j, 2));
+    after[at(still_i, j, 2)] = before[at(still_i, j, 2)];
+    after[at(moving_i, j, 3)] = 2;
+  }
+  Scene s;
+  s.history_prev = history_of(before);
+  s.history = history_of(after);
+  s.labels = argmax(s.history, 0);
+  s.prev = frame_of(occ_prev);
+  s.cur = frame_of(occ_cur);
+  return s;
+}
+}  // namespace
+
+TEST(MovedPart, TheKnownPartThatLeftTakesTheNetsVoxels) {
+  Scene s = two_known_parts(3);
+  EXPECT_EQ(carried_part(s.history_prev, s.prev, s.cur, 2, 4, s.history, s.labels), 3);
+  for (int j = 0; j < 5; ++j) {
+    EXPECT_EQ(s.labels.data<int64_t>()[at(4, j, 3)], 3) << j;  // where part 3 arrived
+    EXPECT_EQ(s.history.data<float>()[3 * kVol + at(4, j, 3)], 1.0f);
+    EXPECT_EQ(s.history.data<float>()[2 * kVol + at(4, j, 3)], 0.0f);
+    EXPECT_EQ(s.labels.data<int64_t>()[at(1, j, 2)], 2) << j;  // part 2 stayed and keeps its voxels
+  }
+  // Part 2 itself left: the net's label stays and nothing is relabelled.
+  Scene t = two_known_parts(2);
+  const std::vector<float> before = t.history.to_vector<float>();
+  EXPECT_EQ(carried_part(t.history_prev, t.prev, t.cur, 2, 4, t.history, t.labels), 2);
+  EXPECT_EQ(t.history.to_vector<float>(), before);
+  // Only base voxels left (the undiscovered part of `scene`): no known part moved.
+  Scene u = scene(false);
+  EXPECT_EQ(carried_part(u.history_prev, u.prev, u.cur, 2, 4, u.history, u.labels), -1);
+  EXPECT_EQ(parse_moved_part("carried"), MovedPart::Carried);
+  EXPECT_STREQ(moved_part_name(MovedPart::Carried), "carried");
+}
+
+// carry_part_voxels on a 6^3 grid over [-1.5, 1.5]^3 (0.5 a voxel): part 2's voxels (1, j, 2) moved by one voxel
+// along k land on (1, j, 3); those newly occupied at t that H_t calls base take label 2, one occupied at t-1 too,
+// one the net gave another part and one not occupied at t stay as they were.
+TEST(CarryPart, MovedVoxelsOnBaseOrFreeTakeThePartsLabel) {
+  std::vector<int> before(kVol, 0), now(kVol, 0);
+  for (int j = 0; j < 5; ++j) before[at(1, j, 2)] = 2;
+  std::vector<int64_t> occupied;
+  for (int j = 0; j < 4; ++j) now[at(1, j, 3)] = j < 3 ? 1 : 4, occupied.push_back(at(1, j, 3));
+  Tensor history = history_of(now);
+  const std::vector<float> was = history.to_vector<float>();
+  models::VoxelGrid grid;
+  grid.resolution = kV;
+  RigidMotion up;
+  up.translation = Eigen::Vector3d(0, 0, 0.5);
+  std::vector<int64_t> was_occupied = {at(1, 2, 3)};  // occupied at t-1 too: not newly occupied, not stamped
+  for (int j = 0; j < 5; ++j) was_occupied.push_back(at(1, j, 2));
+  carry_part_voxels(history_of(before), frame_of(was_occupied), frame_of(occupied), 2, up, grid, history);
+  const Tensor labels = argmax(history, 0);
+  for (int j = 0; j < 2; ++j) EXPECT_EQ(labels.data<int64_t>()[at(1, j, 3)], 2) << j;
+  EXPECT_EQ(labels.data<int64_t>()[at(1, 2, 3)], 1);  // seen at t-1 already
+  EXPECT_EQ(labels.data<int64_t>()[at(1, 3, 3)], 4);
+  EXPECT_EQ(labels.data<int64_t>()[at(1, 4, 3)], 0);  // free at t: not stamped
+  int changed = 0;
+  const std::vector<float> is = history.to_vector<float>();
+  for (size_t x = 0; x < is.size(); ++x) changed += is[x] != was[x];
+  EXPECT_EQ(changed, 4);  // two voxels, two channels each
 }

@@ -109,26 +109,39 @@ void relabel_new_voxels(const int64_t* before, int from, int to, int64_t vol, Te
       now[x] = to;
     }
 }
+
+// Per label of argmax H_{t-1}: its voxels, those of them occupied at t-1 (visible) and those of these free at t
+// (left). The counts both moved-part rules decide on.
+struct LabelChange {
+  Tensor labels;  // argmax H_{t-1} [v, v, v]
+  int64_t size[models::kHistoryChannels] = {0}, visible[models::kHistoryChannels] = {0},
+          left[models::kHistoryChannels] = {0};
+};
+
+LabelChange label_change(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
+  LabelChange c;
+  c.labels = argmax(history_prev, 0);
+  const int64_t* before = c.labels.data<int64_t>();
+  const float* occ_prev = prev.voxels.data<float>();  // channel 0: occupancy
+  const float* occ_cur = cur.voxels.data<float>();
+  for (int64_t x = 0; x < c.labels.numel(); ++x) {
+    ++c.size[before[x]];
+    if (occ_prev[x] > 0) {
+      ++c.visible[before[x]];
+      c.left[before[x]] += occ_cur[x] <= 0;
+    }
+  }
+  return c;
+}
 }  // namespace
 
 int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
                    Tensor& history, Tensor& labels) {
-  const Tensor prev_labels = argmax(history_prev, 0);
-  const int64_t* before = prev_labels.data<int64_t>();
-  const float* occ_prev = prev.voxels.data<float>();  // channel 0: occupancy
-  const float* occ_cur = cur.voxels.data<float>();
-  const int64_t vol = prev_labels.numel();
-  int64_t size[models::kHistoryChannels] = {0};  // voxels per label at t-1; fewer than min_voxels: unused
-  int64_t visible = 0, vacated = 0, vacated_base = 0;
-  for (int64_t x = 0; x < vol; ++x) {
-    ++size[before[x]];
-    const bool left = occ_prev[x] > 0 && occ_cur[x] <= 0;
-    if (before[x] == label && occ_prev[x] > 0) {
-      ++visible;
-      vacated += left;
-    }
-    if (left && before[x] == 1) ++vacated_base;
-  }
+  const LabelChange c = label_change(history_prev, prev, cur);
+  const int64_t* before = c.labels.data<int64_t>();
+  const int64_t vol = c.labels.numel();
+  const int64_t* size = c.size;  // fewer than min_voxels: unused
+  const int64_t visible = c.visible[label], vacated = c.left[label], vacated_base = c.left[1];
   if (size[label] < min_voxels) return label;  // the label's first part
   const bool stayed = static_cast<double>(vacated) < kStayedVacatedFraction * static_cast<double>(visible);
   if (!stayed || vacated_base <= vacated) return label;
@@ -193,20 +206,8 @@ void carry_part_voxels(const Tensor& history_prev, const Frame& prev, const Fram
 
 int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
                  Tensor& history, Tensor& labels) {
-  const Tensor prev_labels = argmax(history_prev, 0);
-  const int64_t* before = prev_labels.data<int64_t>();
-  const float* occ_prev = prev.voxels.data<float>();  // channel 0: occupancy
-  const float* occ_cur = cur.voxels.data<float>();
-  const int64_t vol = prev_labels.numel();
-  int64_t size[models::kHistoryChannels] = {0}, visible[models::kHistoryChannels] = {0},
-          left[models::kHistoryChannels] = {0};
-  for (int64_t x = 0; x < vol; ++x) {
-    ++size[before[x]];
-    if (occ_prev[x] > 0) {
-      ++visible[before[x]];
-      left[before[x]] += occ_cur[x] <= 0;
-    }
-  }
+  const LabelChange c = label_change(history_prev, prev, cur);
+  const int64_t *size = c.size, *visible = c.visible, *left = c.left;
   int moved = -1;
   for (int l = 2; l < models::kHistoryChannels; ++l) {
     const bool known = size[l] >= min_voxels;
@@ -215,7 +216,8 @@ int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur
   }
   // More base than part left: the part was hidden (by the one that moved in front of it), not moved.
   if (moved >= 0 && left[moved] <= left[1]) moved = -1;
-  if (moved >= 0 && moved != label) relabel_new_voxels(before, label, moved, vol, history, labels);
+  if (moved >= 0 && moved != label)
+    relabel_new_voxels(c.labels.data<int64_t>(), label, moved, c.labels.numel(), history, labels);
   return moved;
 }
 

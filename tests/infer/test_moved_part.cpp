@@ -36,14 +36,15 @@ Frame frame_of(const std::vector<int64_t>& occupied) {
   return f;
 }
 
-// The scene: a base row (k = 0), a known part 2 (i = 1, k = 2, j = 0..4) and an undiscovered part (i = 4, k = 2,
-// j = 0..4, base at t-1). `known_moves`: part 2 leaves for k = 3 at t; otherwise the other part does (to k = 3).
+// The scene: a base row (k = 0), a known part 2 (i = 1, k = 2, j = 0..4) and another part (i = 4, k = 2,
+// j = 0..4, labelled `other_label` at t-1: base = undiscovered). `known_moves`: part 2 leaves for k = 3 at t;
+// otherwise the other part does (to k = 3).
 struct Scene {
   Tensor history_prev, history, labels;
   Frame prev, cur;
 };
 
-Scene scene(bool known_moves) {
+Scene scene(bool known_moves, int other_label = 1) {
   std::vector<int> before(kVol, 0), after(kVol, 0);
   std::vector<int64_t> occ_prev, occ_cur;
   for (int i = 0; i < kV; ++i)
@@ -51,7 +52,7 @@ Scene scene(bool known_moves) {
                                  occ_cur.push_back(at(i, j, 0));
   for (int j = 0; j < 5; ++j) {
     before[at(1, j, 2)] = 2;
-    before[at(4, j, 2)] = 1;
+    before[at(4, j, 2)] = other_label;
     occ_prev.push_back(at(1, j, 2));
     occ_prev.push_back(at(4, j, 2));
     const int moving_i = known_moves ? 1 : 4, still_i = known_moves ? 4 : 1;
@@ -151,28 +152,7 @@ TEST(KeptHistory, TheNetFillsOnlyWhatWasFree) {
 // The Carried rule's first half (carried_part): two known parts, 2 at i = 1 and 3 at i = 4 (k = 2); one leaves for
 // k = 3 and the net labels its arrival 2, as the shipped net labels most moving parts.
 namespace {
-Scene two_known_parts(int moving_label) {
-  std::vector<int> before(kVol, 0), after(kVol, 0);
-  std::vector<int64_t> occ_prev, occ_cur;
-  for (int i = 0; i < kV; ++i)
-    for (int j = 0; j < kV; ++j) before[at(i, j, 0)] = after[at(i, j, 0)] = 1, occ_prev.push_back(at(i, j, 0)),
-                                 occ_cur.push_back(at(i, j, 0));
-  for (int j = 0; j < 5; ++j) {
-    before[at(1, j, 2)] = 2, before[at(4, j, 2)] = 3;
-    occ_prev.push_back(at(1, j, 2)), occ_prev.push_back(at(4, j, 2));
-    const int moving_i = moving_label == 2 ? 1 : 4, still_i = moving_label == 2 ? 4 : 1;
-    occ_cur.push_back(at(moving_i, j, 3)), occ_cur.push_back(at(still_i, j, 2));
-    after[at(still_i, j, 2)] = before[at(still_i, j, 2)];
-    after[at(moving_i, j, 3)] = 2;
-  }
-  Scene s;
-  s.history_prev = history_of(before);
-  s.history = history_of(after);
-  s.labels = argmax(s.history, 0);
-  s.prev = frame_of(occ_prev);
-  s.cur = frame_of(occ_cur);
-  return s;
-}
+Scene two_known_parts(int moving_label) { return scene(moving_label == 2, 3); }
 }  // namespace
 
 TEST(MovedPart, TheKnownPartThatLeftTakesTheNetsVoxels) {

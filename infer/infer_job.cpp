@@ -42,7 +42,9 @@ std::vector<ResultPanelStep> result_panels(const EpisodeResult& r, const models:
   for (size_t i = 0; i < r.steps.size() && i + 1 < r.step_points.size(); ++i) {
     const StepRecord& s = r.steps[i];
     ResultPanelStep p;
-    p.points = r.step_points[i];
+    // The cloud after the step with the history after the step (a moved part where it went, in its new label);
+    // the hold and the push where they were made, on the cloud before.
+    p.points = r.step_points[i + 1];
     const std::vector<int32_t>& labels = r.step_predicted_labels[i + 1];
     const size_t n = p.points.size() / 9;
     p.labels.assign(n, 0);

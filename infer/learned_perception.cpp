@@ -216,7 +216,7 @@ int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur
   }
   // More base than part left: the part was hidden (by the one that moved in front of it), not moved.
   if (moved >= 0 && left[moved] <= left[1]) moved = -1;
-  if (moved >= 0 && moved != label)
+  if (moved >= 0 && label >= 0 && moved != label)
     relabel_new_voxels(c.labels.data<int64_t>(), label, moved, c.labels.numel(), history, labels);
   return moved;
 }
@@ -249,11 +249,13 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
   int best = -1;
   for (int l = 2; l < models::kHistoryChannels; ++l)
     if (count[l] >= config_.min_part_voxels && (best < 0 || count[l] > count[best])) best = l;
-  if (best < 0) return keep_history(history_prev, step);
+  // Carried: the known part that left, also where the net gave none of the arrival a part label (a temple or a
+  // door that closed again reads as base); its voxels at t then come from carry_part.
   const int carried = config_.moved_part == MovedPart::Carried
                           ? carried_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels)
                           : -1;
   if (carried >= 0) best = carried;
+  else if (best < 0) return keep_history(history_prev, step);
   else if (config_.moved_part != MovedPart::Net)
     best = split_new_part(h_in, prev, cur, best, config_.min_part_voxels, step.history, labels);
   step.part_label = best;

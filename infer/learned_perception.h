@@ -39,8 +39,10 @@ constexpr double kTranslationScoreShare = 0.8;
 //    first discovered label, so a second drawer or temple merged into the first.
 //  * Carried (this project's deviation, the default): first, the known part that left — the label >= 2 of most of
 //    the voxels that left at t, if at least kStayedVacatedFraction of its voxels visible at t-1 did and more of
-//    its voxels left than base ones — is the part that moved, and the voxels the net newly gives its own label take that part's; otherwise the Vacated rule. A
-//    door closing again after a rack was pulled got the rack's label, a drawer pushed back in a new one.
+//    its voxels left than base ones — is the part that moved (also when the net labels none of the arrival a
+//    part), and the voxels the net newly gives its own label take that part's; otherwise the Vacated rule. A door
+//    closing again after a rack was pulled got the rack's label, a drawer pushed back in a new one, a temple
+//    folded back no label at all.
 enum class MovedPart { Net, Vacated, Carried };
 const char* moved_part_name(MovedPart m);
 MovedPart parse_moved_part(const std::string& name);  // "net" | "vacated" | "carried"; throws otherwise
@@ -54,7 +56,8 @@ int split_new_part(const Tensor& history_prev, const Frame& prev, const Frame& c
 
 // The first half of the Carried rule: the known part (>= `min_voxels` voxels in argmax H_{t-1}, at least
 // `min_voxels` of them and kStayedVacatedFraction of those visible at t-1 left at t) with the most voxels that left,
-// or -1 when none did or more base voxels than its own left (then it was hidden, not moved). When it is not the net's `label`, the voxels the net newly gives `label` move to it in
+// or -1 when none did or more base voxels than its own left (then it was hidden, not moved). When it is not the
+// net's `label` (-1: the net gave the arrival no part label), the voxels the net newly gives `label` move to it in
 // `history` and `labels` (their two channels swapped).
 int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label, int min_voxels,
                  Tensor& history, Tensor& labels);

@@ -169,6 +169,11 @@ TEST(MovedPart, TheKnownPartThatLeftTakesTheNetsVoxels) {
   const std::vector<float> before = t.history.to_vector<float>();
   EXPECT_EQ(carried_part(t.history_prev, t.prev, t.cur, 2, 4, t.history, t.labels), 2);
   EXPECT_EQ(t.history.to_vector<float>(), before);
+  // The net gave the arrival no part label (-1): part 3 still moved, and nothing is relabelled.
+  Scene w = two_known_parts(3);
+  const std::vector<float> untouched = w.history.to_vector<float>();
+  EXPECT_EQ(carried_part(w.history_prev, w.prev, w.cur, -1, 4, w.history, w.labels), 3);
+  EXPECT_EQ(w.history.to_vector<float>(), untouched);
   // Only base voxels left (the undiscovered part of `scene`): no known part moved.
   Scene u = scene(false);
   EXPECT_EQ(carried_part(u.history_prev, u.prev, u.cur, 2, 4, u.history, u.labels), -1);

@@ -76,8 +76,8 @@ void add_eval_command(CLI::App& app) {
     std::ostringstream line;  // the options as they took effect, for the report
     line << "sfa eval --objects " << job->objects << " --count " << job->count << " --weights "
          << job->weights_dir.string() << " --steps " << job->steps << " --seed " << job->seed << " --out "
-         << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads << " --joint-readout " << *readout
-         << " --moved-part " << *moved_part << " --history-update " << *history;
+         << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads
+         << " --joint-readout " << *readout << " --moved-part " << *moved_part << " --history-update " << *history;
     if (!job->datagen_config.empty()) line << " --datagen-config " << job->datagen_config.string();
     job->command_line = line.str();
     const infer::EvalSummary s = infer::run_eval_job(*job);

@@ -82,8 +82,8 @@ class HeuristicPerception final : public Perception {
   // The translation alone that best carries the changed surface onto P_t (a drawer, a sliding lid):
   // translation-only ICP both ways (vacated onto arrived, and arrived back onto vacated, negated: a drawer pushed
   // in leaves much and shows little) from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid
-  // axis, refined on the region and scored by surface_explained_fraction (the identity scores 0). nullopt when fewer than
-  // `min_moved_points` changed on either side or no candidate moves any point onto P_t.
+  // axis, refined on the region and scored by surface_explained_fraction (the identity scores 0). nullopt when
+  // fewer than `min_moved_points` changed on either side or no candidate moves any point onto P_t.
   std::optional<Translation> translation_of_change(const ChangeRegion& change) const;
 
   // The larger of: the share of change.vacated that `motion` displaces by more than a voxel onto change.region_cur,

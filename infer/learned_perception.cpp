@@ -168,7 +168,8 @@ Tensor kept_history(const Tensor& history_prev, const Tensor& history) {
 }
 
 PerceptionStep LearnedPerception::keep_history(const Tensor& history_prev, PerceptionStep& step) const {
-  if (config_.keep_history_without_motion && !config_.zero_history) step.history = kept_history(history_prev, step.history);
+  if (config_.keep_history_without_motion && !config_.zero_history)
+    step.history = kept_history(history_prev, step.history);
   return step;
 }
 

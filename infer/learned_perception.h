@@ -22,8 +22,8 @@ namespace sfa::infer {
 //    axis; the net's estimate when the registration finds no motion;
 //  * Hybrid: the registration's joint, unless JointNet says prismatic (its mean probability over the part) where
 //    the registration found a rotation and a translation alone (HeuristicPerception::translation_of_change)
-//    explains at least kTranslationScoreShare of what the rotation does (surface_explained_fraction): then prismatic along
-//    that translation. The rigid registration of a drawer sliding along itself finds a spurious rotation, which the
+//    explains at least kTranslationScoreShare of what the rotation does (surface_explained_fraction): then
+//    prismatic along that translation. The rigid registration of a drawer sliding along itself finds a spurious rotation, which the
 //    geometric read-out took for a hinge.
 enum class JointReadout { Net, Geometric, Hybrid };
 const char* joint_readout_name(JointReadout r);

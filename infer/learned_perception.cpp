@@ -1,6 +1,7 @@
 #include "infer/learned_perception.h"
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -179,25 +180,18 @@ void carry_part_voxels(const Tensor& history_prev, const Frame& prev, const Fram
   const Tensor prev_labels = argmax(history_prev, 0);
   const int64_t* before = prev_labels.data<int64_t>();
   const float* occ_cur = cur.voxels.data<float>();
-  const int64_t v = grid.resolution, vol = v * v * v;
-  const double size = grid.voxel_size();
+  const int64_t vol = grid.num_voxels();
   const Tensor now_labels = argmax(history, 0);
   const int64_t* now = now_labels.data<int64_t>();
   std::vector<int64_t> targets;
   for (int64_t x = 0; x < vol; ++x) {
     if (before[x] != label) continue;
-    const Eigen::Vector3d c(grid.min[0] + (x / (v * v) + 0.5) * size, grid.min[1] + ((x / v) % v + 0.5) * size,
-                            grid.min[2] + (x % v + 0.5) * size);
-    const Eigen::Vector3d m = motion.rotation * c + motion.translation;
-    int64_t idx[3];
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      const double f = std::floor((m[a] - grid.min[a]) / size);
-      inside = inside && f >= 0 && f < static_cast<double>(v);
-      idx[a] = inside ? static_cast<int64_t>(f) : 0;
-    }
-    if (!inside) continue;
-    const int64_t y = (idx[0] * v + idx[1]) * v + idx[2];
+    const Eigen::Vector3i ijk = grid.ijk(x);
+    const std::array<double, 3> c = grid.centre_double(ijk[0], ijk[1], ijk[2]);
+    const Eigen::Vector3d moved = motion.rotation * Eigen::Vector3d(c[0], c[1], c[2]) + motion.translation;
+    Eigen::Vector3i to;
+    if (!grid.locate(moved.cast<float>(), to)) continue;
+    const int64_t y = grid.linear_index(to[0], to[1], to[2]);
     if (occ_cur[y] > 0 && occ_prev[y] <= 0 && now[y] <= 1) targets.push_back(y);
   }
   float* h = history.data<float>();

@@ -398,6 +398,14 @@ PerceptionStep HeuristicPerception::update(const Tensor& history_prev, const Fra
     refined.emplace_back(inlier_fraction(region_prev, region_cur, r, voxel), r);
     best_score = std::max(best_score, refined.back().first);
   }
+  // The coarse rotations compete as they are: the refinement over the region (the part and the static surface
+  // around it) can spin a round lid about its own normal (a Kettle lid turned 22.9°: coarse 22.9°, refined 59.6°).
+  // Not the near-translations: for a drawer the refinement is what finds the slide along itself.
+  for (size_t i = 0, k = refined.size(); i < k; ++i) {
+    if (rotation_angle(coarse[i].second) * 180.0 / M_PI <= config_.revolute_min_angle_deg) continue;
+    refined.emplace_back(inlier_fraction(region_prev, region_cur, coarse[i].second, voxel), coarse[i].second);
+    best_score = std::max(best_score, refined.back().first);
+  }
   RigidMotion motion;
   double smallest = 1e9;
   for (const auto& [score, m] : refined)

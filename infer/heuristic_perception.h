@@ -5,8 +5,10 @@
 //     a local minimum for rotations of tens of degrees);
 //  3. each of the best candidates is refined by point-to-plane ICP (the points' normals) between the points within
 //     3 voxels of the changed ones — the moving part, also where it slid along itself — and scored by the
-//     fraction of that region it puts onto P_t; of the candidates within 3 % of the best score the one with the
-//     smallest rotation wins (a box is symmetric: a flip fits as well as the true translation); a last
+//     fraction of that region it puts onto P_t; the coarse candidates that rotate by more than
+//     `revolute_min_angle` compete unrefined too (the refinement can spin a round lid about its own normal); of
+//     the candidates within 3 % of the best score the one with the smallest rotation wins (a box is symmetric: a
+//     flip fits as well as the true translation); a last
 //     point-to-plane ICP on the moved points (displaced by more than a voxel onto P_t) gives the motion;
 //  4. screw axis of (R, t): rotation angle θ above `revolute_min_angle` → revolute about the screw axis (pivot =
 //     its point nearest the moved part's centre), otherwise prismatic along t;

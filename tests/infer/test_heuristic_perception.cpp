@@ -39,6 +39,30 @@ std::vector<OrientedPoint> box_surface(const Vector3f& lo, const Vector3f& hi, i
   return out;
 }
 
+// `n` random points on a closed disc of radius r and thickness h lying at height z over (cx, cy) (area-weighted:
+// top, bottom, rim) with their outward normals.
+std::vector<OrientedPoint> disc_surface(float cx, float cy, float z, float r, float h, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0, 1);
+  const float cap = static_cast<float>(M_PI) * r * r, rim = 2.0f * static_cast<float>(M_PI) * r * h;
+  std::vector<OrientedPoint> out;
+  for (int i = 0; i < n; ++i) {
+    const float pick = u(rng) * (2 * cap + rim), a = 2.0f * static_cast<float>(M_PI) * u(rng);
+    OrientedPoint q;
+    if (pick < 2 * cap) {
+      const float rho = r * std::sqrt(u(rng));
+      const bool top = pick < cap;
+      q.position = Vector3f(cx + rho * std::cos(a), cy + rho * std::sin(a), top ? z + h : z);
+      q.normal = Vector3f(0, 0, top ? 1.0f : -1.0f);
+    } else {
+      q.position = Vector3f(cx + r * std::cos(a), cy + r * std::sin(a), z + h * u(rng));
+      q.normal = Vector3f(std::cos(a), std::sin(a), 0);
+    }
+    out.push_back(q);
+  }
+  return out;
+}
+
 std::vector<OrientedPoint> moved(const std::vector<OrientedPoint>& pts, const Eigen::Isometry3d& m) {
   std::vector<OrientedPoint> out;
   for (const auto& p : pts) {
@@ -166,6 +190,36 @@ TEST(HeuristicPerception, RotatedDoorGivesItsAxisAndPivot) {
   ASSERT_GT(count, 50);
   EXPECT_EQ(on_base, 0);
   EXPECT_LT((centre / count - Vector3d(0.003, -0.575, 0)).norm(), 0.1) << (centre / count).transpose();
+}
+
+// A round lid on a box, hinged at its rim about -y, turned 23° open, as the procedural Kettles' lids: a disc fits
+// itself under any spin about its normal, so only the hinge's evidence (the rim and the box's opening) pins the
+// axis. (This clean synthetic scene gives the hinge with or without the unrefined coarse rotations; the Kettle of
+// the unseen eval run whose refinement spun, object 57, needed them: docs/eval.md.)
+TEST(HeuristicPerception, RoundLidKeepsItsHingeAxis) {
+  models::VoxelGrid grid;
+  grid.resolution = 48;
+  const Vector3d axis(0, -1, 0), pivot(-0.45, 0, 0.35);
+  const Eigen::Isometry3d open = Eigen::Translation3d(pivot) * Eigen::AngleAxisd(23.0 * M_PI / 180, axis) *
+                                 Eigen::Translation3d(-pivot);
+  auto frame = [&](const Eigen::Isometry3d& lid_pose, unsigned seed) {
+    std::vector<OrientedPoint> sparse = box_surface({-0.5f, -0.5f, -0.6f}, {0.5f, 0.5f, 0.3f}, 1500, seed);
+    std::vector<OrientedPoint> dense = box_surface({-0.5f, -0.5f, -0.6f}, {0.5f, 0.5f, 0.3f}, 60000, seed + 1);
+    const auto lid_sparse = moved(disc_surface(0, 0, 0.3f, 0.45f, 0.05f, 600, seed + 2), lid_pose);
+    const auto lid_dense = moved(disc_surface(0, 0, 0.3f, 0.45f, 0.05f, 30000, seed + 3), lid_pose);
+    sparse.insert(sparse.end(), lid_sparse.begin(), lid_sparse.end());
+    dense.insert(dense.end(), lid_dense.begin(), lid_dense.end());
+    return frame_of(sparse, dense, grid);
+  };
+  const Frame before = frame(Eigen::Isometry3d::Identity(), 11), after = frame(open, 21);
+  HeuristicPerception heuristic(grid);
+  const PerceptionStep step = heuristic.update(models::initial_history(before.voxels), before, after);
+  ASSERT_TRUE(step.has_joint);
+  EXPECT_EQ(step.joint.type, kRevolute);
+  RecordProperty("axis_error_deg", std::to_string(axis_angle_error_deg(step.joint.axis, axis)));
+  RecordProperty("angle_deg", std::to_string(std::abs(step.joint.amount) * 180 / M_PI));
+  EXPECT_LT(axis_angle_error_deg(step.joint.axis, axis), 5.0);
+  EXPECT_NEAR(std::abs(step.joint.amount) * 180 / M_PI, 23.0, 3.0);
 }
 
 TEST(HeuristicPerception, TranslatedDrawerIsPrismatic) {

@@ -282,11 +282,11 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
   auto part_centre = [&]() {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     int64_t n = 0;
-    const double size = grid.voxel_size();
     for (int64_t x = 0; x < vol; ++x)
       if (mask[x] > 0) {
-        c += Eigen::Vector3d(grid.min[0] + (x / (v * v) + 0.5) * size, grid.min[1] + ((x / v) % v + 0.5) * size,
-                             grid.min[2] + (x % v + 0.5) * size);
+        const Eigen::Vector3i ijk = grid.ijk(x);
+        const std::array<double, 3> centre = grid.centre_double(ijk[0], ijk[1], ijk[2]);
+        c += Eigen::Vector3d(centre[0], centre[1], centre[2]);
         ++n;
       }
     return Eigen::Vector3d(c / static_cast<double>(n));

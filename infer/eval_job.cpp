@@ -69,7 +69,8 @@ std::string job_text(const EvalJob& job) {
   s << "objects: " << job.objects << "\nseed: " << job.seed << "\nsteps: " << job.steps
     << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string()
     << "\njoint_readout: " << joint_readout_name(job.joint_readout)
-    << "\nmoved_part: " << moved_part_name(job.moved_part) << "\nhistory_update: " << job.history_update << "\n";
+    << "\nmoved_part: " << moved_part_name(job.moved_part) << "\nhistory_update: " << job.history_update
+    << "\nsame_hinge: " << same_hinge_name(job.merge_same_hinge) << "\n";
   return s.str();
 }
 
@@ -127,6 +128,7 @@ EvalSummary run_eval_job(const EvalJob& job) {
   base.pipeline.perception.joint_readout = job.joint_readout;
   base.pipeline.perception.moved_part = job.moved_part;
   set_history_update(base.pipeline.perception, job.history_update);
+  base.pipeline.merge_same_hinge = job.merge_same_hinge;
 
   fs::create_directories(job.out_dir);
   const fs::path job_file = job.out_dir / "job.json";

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "infer/learned_perception.h"
+#include "infer/pipeline.h"
 
 namespace sfa::infer {
 
@@ -37,6 +38,7 @@ struct EvalJob {
   JointReadout joint_readout = LearnedPerceptionConfig{}.joint_readout;  // of the learned perception's methods
   MovedPart moved_part = LearnedPerceptionConfig{}.moved_part;
   std::string history_update = history_update_name(LearnedPerceptionConfig{});  // net | geometric
+  bool merge_same_hinge = PipelineConfig{}.merge_same_hinge;  // --same-hinge merge | split
   int threads = 0;                       // 0: OpenMP default
   bool progress = true;
   std::string command_line;              // printed into the report

@@ -22,6 +22,7 @@ void add_infer_command(CLI::App& app) {
   auto readout = std::make_shared<std::string>(infer::joint_readout_name(defaults.joint_readout));
   auto moved_part = std::make_shared<std::string>(infer::moved_part_name(defaults.moved_part));
   auto history = std::make_shared<std::string>(infer::history_update_name(defaults));
+  auto same_hinge = std::make_shared<std::string>(infer::same_hinge_name(infer::PipelineConfig{}.merge_same_hinge));
   cmd->add_option("--object", job->object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)");
   cmd->add_option("--procedural", job->procedural_category,
                   "generate a procedural object of this category instead (see `sfa objects categories`)");
@@ -46,10 +47,15 @@ void add_infer_command(CLI::App& app) {
                   "how H_t is made: net (the aggregation net's output every step, the paper) | geometric (H_{t-1} "
                   "kept when nothing moved, the moved part's voxels carried along its joint; docs/infer.md)")
       ->capture_default_str();
+  cmd->add_option("--same-hinge", *same_hinge,
+                  "a new part turning about a known part's hinge and touching it: merge (it is that part moved "
+                  "again) | split (a part of its own, the paper; docs/infer.md)")
+      ->capture_default_str();
   cmd->add_option("--seed", job->episode.seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--out", job->out_dir, "output folder")->capture_default_str();
   cmd->add_flag("--quiet", job->quiet, "no progress lines");
-  cmd->callback([job, policy, weights, readout, moved_part, history] {
+  cmd->callback([job, policy, weights, readout, moved_part, history, same_hinge] {
+    job->episode.pipeline.merge_same_hinge = infer::parse_same_hinge(*same_hinge);
     job->episode.policy = infer::parse_policy(*policy);
     job->episode.pipeline.perception.joint_readout = infer::parse_joint_readout(*readout);
     job->episode.pipeline.perception.moved_part = infer::parse_moved_part(*moved_part);

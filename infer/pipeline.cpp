@@ -1,8 +1,10 @@
 #include "infer/pipeline.h"
 
 #include <stdexcept>
+#include <string>
 
 #include "infer/joint_fusion.h"
+#include "infer/same_hinge.h"
 #include "models/voxel_volume.h"
 #include "tensor/autograd.h"
 #include "tensor/ops.h"
@@ -16,6 +18,14 @@ Pipeline::Pipeline(InferenceNets nets, const PipelineConfig& config, uint64_t se
     throw std::invalid_argument("Pipeline: all four nets are needed (hold, push, aggregation, joint)");
   if (!perception_) perception_ = std::make_unique<LearnedPerception>(nets_.aggregation, nets_.joint, config_.perception);
 }
+
+bool parse_same_hinge(const std::string& name) {
+  if (name == "merge") return true;
+  if (name == "split") return false;
+  throw std::invalid_argument("unknown same-hinge rule '" + name + "' (merge or split)");
+}
+
+const char* same_hinge_name(bool merge) { return merge ? "merge" : "split"; }
 
 PerceptionStep Pipeline::observe(const Frame& frame) {
   const int64_t v = grid().resolution;
@@ -35,6 +45,14 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
   ++steps_;
   history_ = step.history;
   frame_ = frame;
+  if (config_.merge_same_hinge && step.has_joint && step.part_label >= 2 && !estimates_.count(step.part_label)) {
+    const int known = same_hinge_part(history_, step.part_label, step.joint, estimates_, grid());
+    if (known >= 0) {
+      merge_part_channel(history_, step.part_label, known);
+      step.history = history_;
+      step.part_label = known;
+    }
+  }
   if (step.has_joint && step.part_label >= 2) estimates_[step.part_label].push_back(step.joint);
   if (have_last_action_ && !step.moved)
     failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal});

@@ -32,7 +32,14 @@ struct PipelineConfig {
   LearnedPerceptionConfig perception;
   datagen::ObservationConfig observation;  // views / recorded clouds → P_t (n points) and V_t
   PartMeshConfig mesh;
+  // A new part that turns about a known part's hinge and touches it is that part moved again (infer/same_hinge.h;
+  // this project's deviation, docs/infer.md); false = every new label stays a part.
+  bool merge_same_hinge = true;
 };
+
+// `--same-hinge`: "merge" (merge_same_hinge) | "split"; throws std::invalid_argument otherwise.
+bool parse_same_hinge(const std::string& name);
+const char* same_hinge_name(bool merge);
 
 class Pipeline {
  public:

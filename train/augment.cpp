@@ -38,6 +38,12 @@ PointAugment draw_point_augment(const AugmentConfig& config, bool enabled, nn::R
   a.angle = !config.rotate_z ? 0.0 : config.rotate_z_max_deg >= 180 ? angle : (angle / M_PI - 1.0) * max_rad;
   a.jitter = config.jitter;
   a.color = draw_color(config.color_jitter, rng);
+  // Drawn only when on, after the others: the runs before these options keep their random sequence.
+  if (config.scale_xyz > 0) {
+    const double r = std::log1p(config.scale_xyz);
+    for (double& s : a.scale) s = std::exp(rng.uniform(-r, r));
+  }
+  if (config.mirror_y) a.mirror_y = rng.uniform() < 0.5;
   return a;
 }
 
@@ -49,6 +55,7 @@ VolumeAugment draw_volume_augment(const AugmentConfig& config, bool enabled, nn:
   const double turn_deg = turns == 3 ? 90.0 : 90.0 * turns;
   a.quarter_turns = config.rotate_z && turn_deg <= config.rotate_z_max_deg ? turns : 0;
   a.color = draw_color(config.color_jitter, rng);
+  if (config.mirror_y) a.mirror_y = rng.uniform() < 0.5;  // drawn only when on, as for points
   return a;
 }
 
@@ -65,8 +72,25 @@ void augment_points(const PointAugment& aug, std::vector<float>& points, std::ve
     v[0] = static_cast<float>(c * x - s * y);
     v[1] = static_cast<float>(s * x + c * y);
   };
+  std::array<double, 3> stretch = aug.scale;  // xyz and flow: diag(stretch); normals: its inverse, renormalised
+  if (aug.mirror_y) stretch[1] = -stretch[1];
+  const bool linear = stretch != std::array<double, 3>{1, 1, 1};
+  auto stretch_vector = [&](float* v) {
+    for (int a = 0; a < 3; ++a) v[a] = static_cast<float>(v[a] * stretch[a]);
+  };
   for (size_t i = 0; i < n; ++i) {
     float* p = &points[i * ds::kPointChannels];
+    if (linear) {
+      stretch_vector(p);
+      double m[3], norm = 0;
+      for (int a = 0; a < 3; ++a) {
+        m[a] = p[3 + a] / stretch[a];
+        norm += m[a] * m[a];
+      }
+      norm = std::sqrt(norm);
+      if (norm > 0)
+        for (int a = 0; a < 3; ++a) p[3 + a] = static_cast<float>(m[a] / norm);
+    }
     if (aug.angle != 0) {
       turn(p);
       turn(p + 3);
@@ -75,6 +99,10 @@ void augment_points(const PointAugment& aug, std::vector<float>& points, std::ve
       for (int a = 0; a < 3; ++a) p[a] += static_cast<float>(aug.jitter * rng.normal());
     for (int k = 0; k < 3; ++k) p[6 + k] = aug.color.apply(p[6 + k], k);
   }
+  if (linear)
+    for (float* f : flows)
+      if (f)
+        for (size_t i = 0; i < n; ++i) stretch_vector(f + 3 * i);
   if (aug.angle != 0)
     for (float* f : flows)
       if (f)
@@ -86,6 +114,11 @@ ds::SparseVolume augment_volume(const VolumeAugment& aug, const ds::SparseVolume
   const int v = in.resolution;
   const size_t m = in.size();
   const bool has_features = !in.features.empty();
+  if (aug.mirror_y)
+    for (size_t e = 0; e < m; ++e) {
+      out.ijk[3 * e + 1] = static_cast<uint16_t>(v - 1 - out.ijk[3 * e + 1]);
+      if (has_features) out.features[e * ds::kVoxelChannels + 2] = -out.features[e * ds::kVoxelChannels + 2];
+    }
   for (int t = 0; t < aug.quarter_turns; ++t)
     for (size_t e = 0; e < m; ++e) {
       uint16_t* ijk = &out.ijk[3 * e];

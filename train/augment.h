@@ -1,8 +1,9 @@
 // Label-consistent augmentation (train/README.md "Augmentation"). Everything a sample carries is transformed
 // together, so inputs and targets stay consistent:
-//  * points: a rotation about Z by any angle turns xyz, normals and flow; jitter moves xyz only (the flow target is
+//  * points: a per-axis scale and a mirror y -> -y (optional) act on xyz and flow, and by the inverse on normals;
+//    a rotation about Z by any angle turns xyz, normals and flow; jitter moves xyz only (the flow target is
 //    the motion, which jitter does not change); colour jitter changes rgb;
-//  * volumes: a rotation about Z by a multiple of 90 degrees permutes voxels exactly (on a grid centred on the Z
+//  * volumes: a mirror y -> -y and a rotation about Z by a multiple of 90 degrees permute voxels exactly (on a grid centred on the Z
 //    axis) and turns the mean normals; axis and pivot of the move turn with it; colour jitter as for points.
 // The draws come from an nn::Rng seeded per sample (train/sample_order.h), so augmentation is reproducible.
 #pragma once
@@ -22,12 +23,15 @@ struct ColorJitter {
 };
 
 struct PointAugment {
+  std::array<double, 3> scale{1, 1, 1};  // per axis, applied first (with the mirror), then the turn
+  bool mirror_y = false;
   double angle = 0;   // radians about Z
   double jitter = 0;  // xyz noise std
   ColorJitter color;
 };
 
 struct VolumeAugment {
+  bool mirror_y = false;  // voxel (i, j, k) -> (i, v-1-j, k), applied before the turns
   int quarter_turns = 0;  // 0..3, counter-clockwise about Z seen from +Z
   ColorJitter color;
 };

@@ -151,7 +151,9 @@ std::unique_ptr<Batch> build_batch(const ds::DatasetReader& reader, const BatchS
     inputs.push_back(models::record_joint_input(augment_volume(aug, prev.voxels), augment_volume(aug, cur.voxels)));
     const ds::MoveRecord& m = prev.move;
     const double turn = aug.quarter_turns * M_PI / 2;
-    const std::array<float, 3> ax = rotate_z(m.axis, turn), pv = rotate_z(m.pivot, turn);
+    const float flip = aug.mirror_y ? -1.0f : 1.0f;  // the mirror first, as augment_volume does
+    const std::array<float, 3> ax = rotate_z({m.axis[0], flip * m.axis[1], m.axis[2]}, turn),
+                               pv = rotate_z({m.pivot[0], flip * m.pivot[1], m.pivot[2]}, turn);
     JointTruth truth;
     truth.type = m.joint_type;
     truth.axis = models::canonical_axis({ax[0], ax[1], ax[2]});

@@ -117,6 +117,9 @@ void parse_augment(core::YamlSection& s, AugmentConfig& augment) {
   non_negative(o, "jitter", augment.jitter);
   o.get("color_jitter", augment.color_jitter);
   if (!(augment.color_jitter >= 0 && augment.color_jitter < 1)) o.fail("color_jitter", "must be in [0, 1)");
+  o.get("scale_xyz", augment.scale_xyz);
+  if (!(augment.scale_xyz >= 0 && augment.scale_xyz <= 1)) o.fail("scale_xyz", "must be in [0, 1]");
+  o.get("mirror_y", augment.mirror_y);
   o.finish();
 }
 
@@ -181,9 +184,15 @@ void parse_task_section(core::YamlSection& s, TrainConfig& c) {
 
 // Volume rotation by 90 degrees maps voxel centres onto voxel centres only on a grid centred on the Z axis.
 void check_volume_rotation(core::YamlSection& s, const TrainConfig& c) {
-  if (!c.augment.rotate_z || c.task == Task::Action) return;
+  if (c.task != Task::Action && c.augment.scale_xyz > 0)
+    s.fail("augment", "scale_xyz applies to point clouds (task action) only; set it to 0");
+  if (c.task == Task::Action) return;
   const models::VoxelGrid& g = c.models.get(c.task == Task::Joint ? models::NetKind::Joint
                                                                   : models::NetKind::Aggregation).grid;
+  if (c.augment.mirror_y && g.min[1] != -g.extent / 2)
+    s.fail("augment", "mirror_y on volumes needs a grid centred on y = 0 (min y = -extent/2); set augment.mirror_y: "
+                      "false");
+  if (!c.augment.rotate_z) return;
   const float half = -g.extent / 2;
   if (g.min[0] != half || g.min[1] != half)
     s.fail("augment", "rotate_z on volumes needs a grid centred on the Z axis (min x = min y = -extent/2); set "

@@ -40,6 +40,11 @@ struct AugmentConfig {
   double rotate_z_max_deg = 180;
   double jitter = 0.005;      // std of Gaussian noise on point xyz (labels and flow unchanged)
   double color_jitter = 0.05; // per sample: rgb * (1 + u) + w, u, w ~ U(-c, c) per channel, clamped to [0, 1]
+  // Point clouds only (task action): each axis scaled by its own factor, log-uniform in [1/(1+s), 1+s] (0 = off),
+  // and the cloud mirrored y -> -y with probability 1/2 (the front stays at +x). New proportions and handedness
+  // for the few training categories; flows scale with the points, normals with the inverse.
+  double scale_xyz = 0;
+  bool mirror_y = false;
 };
 
 // Which flow the push net regresses (train/README.md "Supervision"): the move's flow (paper), `flow_all` (every

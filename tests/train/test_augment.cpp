@@ -69,3 +69,81 @@ TEST(Augment, ConfigRejectsATurnBeyond180) {
     }
   }
 }
+
+TEST(Augment, ScaleAndMirrorDrawsOnlyWhenOn) {
+  AugmentConfig off, on;
+  on.scale_xyz = 0.3;
+  on.mirror_y = true;
+  core::Rng a(5), b(5);
+  int mirrored = 0;
+  for (int i = 0; i < 400; ++i) {
+    const PointAugment x = draw_point_augment(on, true, a), y = draw_point_augment(off, true, b);
+    EXPECT_DOUBLE_EQ(x.angle, y.angle);  // the earlier draws are unchanged
+    for (double s : x.scale) {
+      EXPECT_GE(s, 1 / 1.3 - 1e-12);
+      EXPECT_LE(s, 1.3 + 1e-12);
+    }
+    mirrored += x.mirror_y;
+    EXPECT_EQ(y.scale, (std::array<double, 3>{1, 1, 1}));
+    EXPECT_FALSE(y.mirror_y);
+    b.uniform(-1, 1), b.uniform(-1, 1), b.uniform(-1, 1), b.uniform();  // keep the streams side by side
+  }
+  EXPECT_GT(mirrored, 150);
+  EXPECT_LT(mirrored, 250);
+}
+
+TEST(Augment, ScaleAndMirrorMoveFlowsWithPointsAndNormalsByTheInverse) {
+  PointAugment aug;
+  aug.scale = {2, 1, 0.5};
+  aug.mirror_y = true;
+  const float r3 = 1.0f / std::sqrt(3.0f);
+  std::vector<float> points = {1, 1, 1, r3, r3, r3, 0.2f, 0.4f, 0.6f};  // on the plane x + y + z = 3
+  std::vector<float> flow = {1, -1, 0};                                  // along that plane
+  core::Rng rng(1);
+  augment_points(aug, points, {flow.data()}, 1, rng);
+  EXPECT_FLOAT_EQ(points[0], 2);
+  EXPECT_FLOAT_EQ(points[1], -1);
+  EXPECT_FLOAT_EQ(points[2], 0.5f);
+  // The mapped plane x/2 - y + 2z = 3 has the normal (0.5, -1, 2) / |.|.
+  const float m = std::sqrt(0.25f + 1 + 4);
+  EXPECT_NEAR(points[3], 0.5f / m, 1e-6);
+  EXPECT_NEAR(points[4], -1 / m, 1e-6);
+  EXPECT_NEAR(points[5], 2 / m, 1e-6);
+  EXPECT_FLOAT_EQ(flow[0], 2);
+  EXPECT_FLOAT_EQ(flow[1], 1);
+  EXPECT_FLOAT_EQ(flow[2], 0);
+  EXPECT_NEAR(flow[0] * points[3] + flow[1] * points[4] + flow[2] * points[5], 0, 1e-6);  // still along it
+  EXPECT_FLOAT_EQ(points[6], 0.2f);  // colour untouched (no colour jitter drawn)
+}
+
+TEST(Augment, ScaleIsRejectedOnVolumesAndMirrorAccepted) {
+  const std::string dir = std::string(SFA_TEST_DATA) + "/../../configs/train";
+  const std::string head = "task: joint\nmodel: ../models/cpu-small.yaml\naugment:\n  rotate_z: false\n";
+  try {
+    parse_train_config(head + "  scale_xyz: 0.2\n", "t.yaml", dir);
+    ADD_FAILURE() << "scale_xyz accepted on a volume task";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("scale_xyz"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(parse_train_config(head + "  mirror_y: true\n", "t.yaml", dir).augment.mirror_y);
+  EXPECT_THROW(parse_train_config("task: action\nmodel: ../models/cpu-small.yaml\naugment:\n  scale_xyz: 2\n", "t.yaml",
+                                  dir),
+               std::exception);
+}
+
+TEST(Augment, VolumeMirrorFlipsYAndTheNormalsY) {
+  datagen::dataset::SparseVolume in;
+  in.resolution = 4;
+  in.ijk = {1, 0, 2};
+  in.features.assign(datagen::dataset::kVoxelChannels, 0.0f);
+  in.features[0] = 1;                         // occupancy
+  in.features[1] = 0.6f, in.features[2] = 0.8f;  // normal (0.6, 0.8, 0)
+  VolumeAugment aug;
+  aug.mirror_y = true;
+  const datagen::dataset::SparseVolume out = augment_volume(aug, in);
+  EXPECT_EQ(out.ijk, (std::vector<uint16_t>{1, 3, 2}));
+  EXPECT_FLOAT_EQ(out.features[1], 0.6f);
+  EXPECT_FLOAT_EQ(out.features[2], -0.8f);
+  aug.quarter_turns = 1;  // then a quarter turn: (i, j) -> (v-1-j, i)
+  EXPECT_EQ(augment_volume(aug, in).ijk, (std::vector<uint16_t>{0, 1, 2}));
+}

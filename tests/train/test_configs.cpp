@@ -67,7 +67,7 @@ TEST(Configs, EveryModelPresetLoadsAndValidates) {
 TEST(Configs, EveryTrainConfigLoadsWithItsModelPreset) {
   std::map<std::string, train::TrainConfig> by_name;
   EXPECT_EQ(load_all("train", [&](const fs::path& p) { by_name[p.stem()] = train::load_train_config(p.string()); }),
-            9);
+            11);
   for (const std::string net : {"action", "aggregation", "joint"})
     for (const std::string preset : {"cpu-small", "paper"}) {
       const std::string name = net + "-" + preset;
@@ -80,6 +80,12 @@ TEST(Configs, EveryTrainConfigLoadsWithItsModelPreset) {
     EXPECT_EQ(fs::path(by_name[net + "-default"].model_preset).filename(), "cpu-small.yaml") << net;
   }
   EXPECT_EQ(by_name["action-default"].action.push_target, train::PushTarget::Canonical);
+  // The two augmentation experiments (docs/training.md) differ from the shipped recipe in those keys only.
+  EXPECT_EQ(by_name["action-default"].augment.scale_xyz, 0.0);
+  EXPECT_FALSE(by_name["action-default"].augment.mirror_y);
+  EXPECT_EQ(by_name["action-aug"].augment.scale_xyz, 0.3);
+  EXPECT_TRUE(by_name["action-aug"].augment.mirror_y);
+  EXPECT_TRUE(by_name["aggregation-mirror"].augment.mirror_y);
   EXPECT_EQ(by_name["action-paper"].action.push_target, train::PushTarget::Move);
   EXPECT_EQ(by_name["action-paper"].action.push_moving_weight, 1.0);
   EXPECT_EQ(by_name["joint-paper"].joint.type_pos_weight, 1.0);

@@ -52,7 +52,7 @@ void add_eval_command(CLI::App& app) {
                   "diagnostic: hold a random base point, push with the learned net)")
       ->capture_default_str();
   cmd->add_option("--joint-readout", *readout,
-                  "joint read-out of the learned perception: net | geometric | hybrid (docs/infer.md)")
+                  "joint read-out of the learned perception: net | geometric | hybrid | fit (docs/infer.md)")
       ->capture_default_str();
   cmd->add_option("--moved-part", *moved_part,
                   "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "

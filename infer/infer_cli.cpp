@@ -37,7 +37,8 @@ void add_infer_command(CLI::App& app) {
   cmd->add_option("--policy", *policy, "learned | gt (oracle actions) | random")->capture_default_str();
   cmd->add_option("--joint-readout", *readout,
                   "net (the paper: JointNet read back over the moved part) | geometric (the moved surface's rigid "
-                  "motion) | hybrid (the net's type, the motion's axis; docs/infer.md)")
+                  "motion) | hybrid (the net's type, the motion's axis) | fit (hybrid, or the net's hinge where its motion "
+                  "explains the change better; docs/infer.md)")
       ->capture_default_str();
   cmd->add_option("--moved-part", *moved_part,
                   "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "

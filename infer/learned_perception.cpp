@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "infer/articulated_model.h"
+#include "infer/joint_fit.h"
 #include "infer/motion_amount.h"
 #include "models/joint_geometry.h"
 #include "models/voxel_volume.h"
@@ -37,30 +38,24 @@ OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels
 }
 
 const char* joint_readout_name(JointReadout r) {
-  return r == JointReadout::Net ? "net" : r == JointReadout::Geometric ? "geometric" : "hybrid";
+  switch (r) {
+    case JointReadout::Net: return "net";
+    case JointReadout::Geometric: return "geometric";
+    case JointReadout::Hybrid: return "hybrid";
+    case JointReadout::Fit: break;
+  }
+  return "fit";
 }
 
 JointReadout parse_joint_readout(const std::string& name) {
   if (name == "net") return JointReadout::Net;
   if (name == "geometric") return JointReadout::Geometric;
   if (name == "hybrid") return JointReadout::Hybrid;
-  throw std::invalid_argument("unknown joint read-out '" + name + "' (net, geometric or hybrid)");
+  if (name == "fit") return JointReadout::Fit;
+  throw std::invalid_argument("unknown joint read-out '" + name + "' (net, geometric, hybrid or fit)");
 }
 
 namespace {
-// The rigid motion of a step joint: the rotation by `amount` about the axis through the pivot, or the translation
-// by `amount` along the axis.
-RigidMotion motion_of(const StepJoint& j) {
-  RigidMotion m;
-  if (j.type == kRevolute) {
-    m.rotation = Eigen::AngleAxisd(j.amount, j.axis).toRotationMatrix();
-    m.translation = j.pivot - m.rotation * j.pivot;
-  } else {
-    m.translation = j.amount * j.axis;
-  }
-  return m;
-}
-
 std::shared_ptr<models::AggregationNet> checked(std::shared_ptr<models::AggregationNet> a) {
   if (!a) throw std::invalid_argument("LearnedPerception: needs the aggregation and joint nets");
   return a;
@@ -219,8 +214,8 @@ int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   PerceptionStep step = update_part(history_prev, prev, cur);
   if (config_.carry_part && !config_.zero_history && step.has_joint && step.part_label >= 2)
-    carry_part_voxels(history_prev, prev, cur, step.part_label, motion_of(step.joint), aggregation_->config().grid,
-                      step.history);
+    carry_part_voxels(history_prev, prev, cur, step.part_label, motion_of_step_joint(step.joint),
+                      aggregation_->config().grid, step.history);
   return step;
 }
 
@@ -292,42 +287,63 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
     return Eigen::Vector3d(c / static_cast<double>(n));
   };
   j.pivot = j.type == kRevolute ? Eigen::Vector3d(e.pivot[0], e.pivot[1], e.pivot[2]) : part_centre();
-  if (config_.joint_readout == JointReadout::Hybrid && g.has_joint) {
+  // The part's points at t that appeared at t: the moved surface.
+  auto moved_surface = [&]() {
+    std::vector<Eigen::Vector3f> out;
+    const float* p = cur.points.data<float>();
+    const int64_t n = cur.points.size(0);
+    const double size = grid.voxel_size();
+    for (int64_t i = 0; i < n; ++i) {
+      int64_t idx[3];
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
+        inside = inside && idx[a] >= 0 && idx[a] < v;
+      }
+      if (!inside) continue;
+      const int64_t x = (idx[0] * v + idx[1]) * v + idx[2];
+      if (lab[x] == best && change.appeared[x]) out.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
+    }
+    return out;
+  };
+  std::vector<uint8_t> occupied_prev(vol);
+  {
+    const float* occ = prev.voxels.data<float>();
+    for (int64_t x = 0; x < vol; ++x) occupied_prev[x] = occ[x] > 0;
+  }
+  auto amount_of = [&](StepJoint c) {
+    c.amount = estimate_motion_amount(moved_surface(), occupied_prev, grid, c.type, c.axis, c.pivot).amount;
+    return c;
+  };
+  StepJoint chosen;
+  const bool hybrid_like = config_.joint_readout == JointReadout::Hybrid || config_.joint_readout == JointReadout::Fit;
+  if (hybrid_like && g.has_joint) {
     // The registration's joint, unless the net says prismatic and a translation alone explains the change about
     // as well as the registration's rotation does: a drawer sliding along itself fits a spurious rotation.
     const ChangeRegion change = j.type == kPrismatic && g.joint.type == kRevolute ? geometric_.change_region(prev, cur)
                                                                                   : ChangeRegion{};
     const std::optional<Translation> t = geometric_.translation_of_change(change);
-    if (!t || t->score < kTranslationScoreShare * geometric_.surface_explained_fraction(change, motion_of(g.joint))) {
-      step.joint = g.joint;
-      step.joint.prismatic_probability = e.prismatic_probability;
-      return step;
+    if (!t ||
+        t->score < kTranslationScoreShare * geometric_.surface_explained_fraction(change, motion_of_step_joint(g.joint))) {
+      chosen = g.joint;
+      chosen.prismatic_probability = e.prismatic_probability;
+    } else {
+      chosen = j;
+      chosen.type = kPrismatic;
+      chosen.axis = t->translation.normalized();
+      chosen.pivot = part_centre();
+      chosen = amount_of(chosen);
     }
-    j.type = kPrismatic;
-    j.axis = t->translation.normalized();
-    j.pivot = part_centre();
+  } else {
+    chosen = amount_of(j);
   }
-
-  // The part's points at t that appeared at t: the moved surface.
-  std::vector<Eigen::Vector3f> moved_points;
-  const float* p = cur.points.data<float>();
-  const int64_t n = cur.points.size(0);
-  const double size = grid.voxel_size();
-  for (int64_t i = 0; i < n; ++i) {
-    int64_t idx[3];
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
-      inside = inside && idx[a] >= 0 && idx[a] < v;
-    }
-    if (!inside) continue;
-    const int64_t x = (idx[0] * v + idx[1]) * v + idx[2];
-    if (lab[x] == best && change.appeared[x]) moved_points.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
+  // Fit: JointNet's hinge where the registration's is off it, if its motion explains more of the change.
+  if (config_.joint_readout == JointReadout::Fit && g.has_joint && j.type == kRevolute && chosen.type == kRevolute &&
+      std::acos(std::min(1.0, std::abs(j.axis.dot(chosen.axis)))) * 180.0 / M_PI > kFitMinAxisDeg) {
+    const StepJoint net = amount_of(j);
+    if (best_fitting_joint(geometric_, geometric_.change_region(prev, cur), {chosen, net}).index == 1) chosen = net;
   }
-  std::vector<uint8_t> occupied_prev(vol);
-  const float* occ = prev.voxels.data<float>();
-  for (int64_t x = 0; x < vol; ++x) occupied_prev[x] = occ[x] > 0;
-  j.amount = estimate_motion_amount(moved_points, occupied_prev, grid, j.type, j.axis, j.pivot).amount;
+  step.joint = chosen;
   return step;
 }
 

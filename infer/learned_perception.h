@@ -25,10 +25,15 @@ namespace sfa::infer {
 //    explains at least kTranslationScoreShare of what the rotation does (surface_explained_fraction): then
 //    prismatic along that translation. The rigid registration of a drawer sliding along itself finds a spurious rotation, which the
 //    geometric read-out took for a hinge.
-enum class JointReadout { Net, Geometric, Hybrid };
+//  * Fit (the default): Hybrid, and where it gives the registration's hinge and JointNet reads a hinge more than
+//    kFitMinAxisDeg off it, the one whose motion (JointNet's with its own amount) explains more of the changed
+//    surface (infer/joint_fit.h). The registration starts from the identity and settles on a wrong screw on some
+//    re-moves (a lid opened again: 40 deg off, where JointNet and the first opening agree).
+enum class JointReadout { Net, Geometric, Hybrid, Fit };
 const char* joint_readout_name(JointReadout r);
-JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric" | "hybrid"; throws otherwise
+JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric" | "hybrid" | "fit"; throws otherwise
 constexpr double kTranslationScoreShare = 0.8;
+constexpr double kFitMinAxisDeg = 10.0;
 
 // Which part moved, once motion is seen:
 //  * Net (the paper): the discovered label the aggregation net gives the most newly occupied voxels;
@@ -73,7 +78,7 @@ struct LearnedPerceptionConfig {
   double min_changed_fraction = 0.02;
   int min_part_voxels = 4;
   bool zero_history = false;  // the NoHistory ablation: the aggregation net sees H_{t-1} = 0
-  JointReadout joint_readout = JointReadout::Hybrid;  // measured best of the three (docs/infer.md)
+  JointReadout joint_readout = JointReadout::Fit;  // measured best of the four (docs/infer.md)
   MovedPart moved_part = MovedPart::Carried;
   // When no tracked part is seen moving, H_t = H_{t-1} (the net's output only on voxels H_{t-1} had free) instead
   // of the net's H_t: nothing moved, so there is nothing to relabel (docs/infer.md "keep the history").

@@ -8,6 +8,7 @@
 
 #include "infer/articulated_model.h"
 #include "infer/heuristic_perception.h"
+#include "infer/joint_fit.h"
 #include "infer/metrics.h"
 #include "models/voxel_volume.h"
 
@@ -319,4 +320,54 @@ TEST(HeuristicPerception, NothingMovedKeepsTheHistory) {
   EXPECT_FALSE(step.has_joint);
   EXPECT_EQ(step.part_label, -1);
   EXPECT_EQ(step.history.to_vector<float>(), h0.to_vector<float>());
+}
+
+// infer/joint_fit.h: a step joint's rigid motion, and the choice among readings of one step by how much of the
+// changed surface each explains.
+TEST(JointFit, MotionOfAStepJoint) {
+  StepJoint hinge;  // a quarter turn about +z through (1, 0, 0)
+  hinge.type = kRevolute;
+  hinge.axis = Vector3d(0, 0, 2);  // not unit: normalised
+  hinge.pivot = Vector3d(1, 0, 5);
+  hinge.amount = M_PI / 2;
+  const RigidMotion r = motion_of_step_joint(hinge);
+  EXPECT_LT((r.rotation * Vector3d(2, 0, 0) + r.translation - Vector3d(1, 1, 0)).norm(), 1e-12);
+  EXPECT_LT((r.rotation * Vector3d(1, 0, -3) + r.translation - Vector3d(1, 0, -3)).norm(), 1e-12);  // on the axis
+  StepJoint slide;
+  slide.type = kPrismatic;
+  slide.axis = Vector3d(0, 3, 4);
+  slide.amount = -0.5;
+  const RigidMotion t = motion_of_step_joint(slide);
+  EXPECT_LT((t.rotation - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+  EXPECT_LT((t.translation - Vector3d(0, -0.3, -0.4)).norm(), 1e-12);
+}
+
+TEST(JointFit, TheReadingThatExplainsTheChangeIsKept) {
+  const Scene s = rotated_door(-30);
+  const HeuristicPerception heuristic(s.grid);
+  const ChangeRegion change = heuristic.change_region(s.before, s.after);
+  StepJoint right;
+  right.type = kRevolute;
+  right.axis = s.axis;
+  right.pivot = s.pivot;
+  right.amount = -30 * M_PI / 180;
+  StepJoint tilted = right;  // the hinge turned 40° about x: a registration that settled on a wrong screw
+  tilted.axis = Eigen::AngleAxisd(40 * M_PI / 180, Vector3d::UnitX()) * s.axis;
+  StepJoint slide;  // a drawer's reading of the same change
+  slide.type = kPrismatic;
+  slide.axis = Vector3d(0, -1, 0);
+  slide.amount = 0.2;
+  const JointFit fit = best_fitting_joint(heuristic, change, {tilted, right, slide});
+  ASSERT_EQ(fit.fractions.size(), 3u);
+  RecordProperty("fractions", std::to_string(fit.fractions[0]) + " " + std::to_string(fit.fractions[1]) + " " +
+                                  std::to_string(fit.fractions[2]));
+  EXPECT_EQ(fit.index, 1);
+  EXPECT_GT(fit.fractions[1], 0.9);
+  EXPECT_LT(fit.fractions[0], fit.fractions[1] - 0.1);
+  EXPECT_LT(fit.fractions[2], fit.fractions[1] - 0.1);
+  // The first reading stays on a tie and where the better one is within the margin.
+  EXPECT_EQ(best_fitting_joint(heuristic, change, {right, right}).index, 0);
+  EXPECT_EQ(best_fitting_joint(heuristic, change, {tilted, right}, fit.fractions[1] - fit.fractions[0]).index, 0);
+  EXPECT_EQ(best_fitting_joint(heuristic, change, {right, tilted}).index, 0);
+  EXPECT_THROW(best_fitting_joint(heuristic, change, {}), std::invalid_argument);
 }

@@ -129,6 +129,10 @@ TEST(MovedPart, RuleNames) {
   EXPECT_THROW(set_history_update(c, "kept"), std::invalid_argument);
   EXPECT_EQ(parse_joint_readout("hybrid"), JointReadout::Hybrid);
   EXPECT_STREQ(joint_readout_name(JointReadout::Hybrid), "hybrid");
+  EXPECT_EQ(parse_joint_readout("fit"), JointReadout::Fit);
+  EXPECT_STREQ(joint_readout_name(JointReadout::Fit), "fit");
+  EXPECT_EQ(LearnedPerceptionConfig{}.joint_readout, JointReadout::Fit);  // the default
+  EXPECT_THROW(parse_joint_readout("best"), std::invalid_argument);
 }
 
 // keep_history_without_motion (infer/learned_perception.h kept_history): H_{t-1} stays where it knew something;

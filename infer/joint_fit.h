@@ -1,0 +1,29 @@
+// The step joint that fits the observed change best. A step's joint has up to three readings: the rigid
+// registration of the moved surface (HeuristicPerception), JointNet's read-out over the moved part, and, when a
+// known part moves again, the joint that part was found to have so far. The registration starts from the identity
+// and can settle on a wrong screw when a part moves back or moves again (a lid re-opened: 40 deg off while JointNet
+// and the first opening agree), so each reading's rigid motion is scored on the changed surface
+// (HeuristicPerception::surface_explained_fraction) and the best one is kept.
+#pragma once
+#include <vector>
+
+#include "infer/heuristic_perception.h"
+#include "infer/perception.h"
+
+namespace sfa::infer {
+
+// The rigid motion of a step joint: the rotation by `amount` about the axis through the pivot (revolute), or the
+// translation by `amount` along the axis (prismatic).
+RigidMotion motion_of_step_joint(const StepJoint& j);
+
+struct JointFit {
+  int index = 0;                   // the chosen candidate
+  std::vector<double> fractions;   // each candidate's explained fraction
+};
+
+// candidates[0] is the default reading; another replaces it only where it explains more than `margin` more of
+// the change (ties keep the earlier one). Throws std::invalid_argument on no candidate.
+JointFit best_fitting_joint(const HeuristicPerception& geometric, const ChangeRegion& change,
+                            const std::vector<StepJoint>& candidates, double margin = 0.0);
+
+}  // namespace sfa::infer

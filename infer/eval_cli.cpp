@@ -24,6 +24,7 @@ void add_eval_command(CLI::App& app) {
   auto moved_part = std::make_shared<std::string>(infer::moved_part_name(job->moved_part));
   auto history = std::make_shared<std::string>(job->history_update);
   auto same_hinge = std::make_shared<std::string>(infer::same_hinge_name(job->merge_same_hinge));
+  auto fusion = std::make_shared<std::string>(infer::joint_fusion_name(job->consensus_joint));
   for (const std::string& m : infer::eval_default_methods()) *methods += (methods->empty() ? "" : ",") + m;
   cmd->add_option("--objects", job->objects,
                   "procedural:unseen (the 7 held-out categories) | procedural:train (new instances of the 10 "
@@ -66,12 +67,17 @@ void add_eval_command(CLI::App& app) {
                   "a new part turning about a known part's hinge and touching it: merge (it is that part moved "
                   "again) | split (a part of its own, the paper; docs/infer.md)")
       ->capture_default_str();
+  cmd->add_option("--joint-fusion", *fusion,
+                  "a part's final joint: consensus (the step reading that explains all its moves best) | median "
+                  "(of the step readings, the paper; docs/infer.md)")
+      ->capture_default_str();
   cmd->add_option("--threads", job->threads, "objects evaluated in parallel (0: OpenMP default)")
       ->capture_default_str()
       ->check(whole_number_range(0, 1024));
   cmd->add_flag("--quiet", [job](int64_t) { job->progress = false; }, "no progress lines");
-  cmd->callback([job, weights, methods, readout, moved_part, history, same_hinge] {
+  cmd->callback([job, weights, methods, readout, moved_part, history, same_hinge, fusion] {
     job->merge_same_hinge = infer::parse_same_hinge(*same_hinge);
+    job->consensus_joint = infer::parse_joint_fusion(*fusion);
     job->methods = infer::parse_eval_methods(*methods);
     job->joint_readout = infer::parse_joint_readout(*readout);
     job->moved_part = infer::parse_moved_part(*moved_part);
@@ -84,7 +90,7 @@ void add_eval_command(CLI::App& app) {
          << job->weights_dir.string() << " --steps " << job->steps << " --seed " << job->seed << " --out "
          << job->out_dir.string() << " --methods " << *methods << " --threads " << job->threads
          << " --joint-readout " << *readout << " --moved-part " << *moved_part << " --history-update " << *history
-         << " --same-hinge " << *same_hinge;
+         << " --same-hinge " << *same_hinge << " --joint-fusion " << *fusion;
     if (!job->datagen_config.empty()) line << " --datagen-config " << job->datagen_config.string();
     job->command_line = line.str();
     const infer::EvalSummary s = infer::run_eval_job(*job);

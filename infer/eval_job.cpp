@@ -70,7 +70,8 @@ std::string job_text(const EvalJob& job) {
     << "\nweights: " << job.weights_dir.string() << "\ndatagen_config: " << job.datagen_config.string()
     << "\njoint_readout: " << joint_readout_name(job.joint_readout)
     << "\nmoved_part: " << moved_part_name(job.moved_part) << "\nhistory_update: " << job.history_update
-    << "\nsame_hinge: " << same_hinge_name(job.merge_same_hinge) << "\n";
+    << "\nsame_hinge: " << same_hinge_name(job.merge_same_hinge)
+    << "\njoint_fusion: " << joint_fusion_name(job.consensus_joint) << "\n";
   return s.str();
 }
 
@@ -129,6 +130,7 @@ EvalSummary run_eval_job(const EvalJob& job) {
   base.pipeline.perception.moved_part = job.moved_part;
   set_history_update(base.pipeline.perception, job.history_update);
   base.pipeline.merge_same_hinge = job.merge_same_hinge;
+  base.pipeline.consensus_joint = job.consensus_joint;
 
   fs::create_directories(job.out_dir);
   const fs::path job_file = job.out_dir / "job.json";

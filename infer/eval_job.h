@@ -39,6 +39,7 @@ struct EvalJob {
   MovedPart moved_part = LearnedPerceptionConfig{}.moved_part;
   std::string history_update = history_update_name(LearnedPerceptionConfig{});  // net | geometric
   bool merge_same_hinge = PipelineConfig{}.merge_same_hinge;  // --same-hinge merge | split
+  bool consensus_joint = PipelineConfig{}.consensus_joint;    // --joint-fusion consensus | median
   int threads = 0;                       // 0: OpenMP default
   bool progress = true;
   std::string command_line;              // printed into the report

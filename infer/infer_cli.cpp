@@ -23,6 +23,7 @@ void add_infer_command(CLI::App& app) {
   auto moved_part = std::make_shared<std::string>(infer::moved_part_name(defaults.moved_part));
   auto history = std::make_shared<std::string>(infer::history_update_name(defaults));
   auto same_hinge = std::make_shared<std::string>(infer::same_hinge_name(infer::PipelineConfig{}.merge_same_hinge));
+  auto fusion = std::make_shared<std::string>(infer::joint_fusion_name(infer::PipelineConfig{}.consensus_joint));
   cmd->add_option("--object", job->object_dir, "PartNet-Mobility-layout object folder (mobility.urdf, textured_objs/)");
   cmd->add_option("--procedural", job->procedural_category,
                   "generate a procedural object of this category instead (see `sfa objects categories`)");
@@ -52,11 +53,16 @@ void add_infer_command(CLI::App& app) {
                   "a new part turning about a known part's hinge and touching it: merge (it is that part moved "
                   "again) | split (a part of its own, the paper; docs/infer.md)")
       ->capture_default_str();
+  cmd->add_option("--joint-fusion", *fusion,
+                  "a part's final joint: consensus (the step reading that explains all its moves best) | median "
+                  "(of the step readings, the paper; docs/infer.md)")
+      ->capture_default_str();
   cmd->add_option("--seed", job->episode.seed, "seed of every random choice")->capture_default_str();
   cmd->add_option("--out", job->out_dir, "output folder")->capture_default_str();
   cmd->add_flag("--quiet", job->quiet, "no progress lines");
-  cmd->callback([job, policy, weights, readout, moved_part, history, same_hinge] {
+  cmd->callback([job, policy, weights, readout, moved_part, history, same_hinge, fusion] {
     job->episode.pipeline.merge_same_hinge = infer::parse_same_hinge(*same_hinge);
+    job->episode.pipeline.consensus_joint = infer::parse_joint_fusion(*fusion);
     job->episode.policy = infer::parse_policy(*policy);
     job->episode.pipeline.perception.joint_readout = infer::parse_joint_readout(*readout);
     job->episode.pipeline.perception.moved_part = infer::parse_moved_part(*moved_part);

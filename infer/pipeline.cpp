@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "infer/joint_consensus.h"
 #include "infer/joint_fusion.h"
 #include "infer/same_hinge.h"
 #include "models/voxel_volume.h"
@@ -11,11 +12,22 @@
 
 namespace sfa::infer {
 
+namespace {
+const InferenceNets& checked(const InferenceNets& nets) {
+  if (!nets.hold || !nets.push || !nets.aggregation || !nets.joint)
+    throw std::invalid_argument("Pipeline: all four nets are needed (hold, push, aggregation, joint)");
+  return nets;
+}
+}  // namespace
+
 Pipeline::Pipeline(InferenceNets nets, const PipelineConfig& config, uint64_t seed,
                    std::unique_ptr<Perception> perception)
-    : nets_(std::move(nets)), config_(config), perception_(std::move(perception)), rng_(seed), seed_(seed) {
-  if (!nets_.hold || !nets_.push || !nets_.aggregation || !nets_.joint)
-    throw std::invalid_argument("Pipeline: all four nets are needed (hold, push, aggregation, joint)");
+    : nets_(checked(nets)),
+      config_(config),
+      perception_(std::move(perception)),
+      rng_(seed),
+      seed_(seed),
+      geometric_(nets_.grid()) {
   if (!perception_) perception_ = std::make_unique<LearnedPerception>(nets_.aggregation, nets_.joint, config_.perception);
 }
 
@@ -26,6 +38,14 @@ bool parse_same_hinge(const std::string& name) {
 }
 
 const char* same_hinge_name(bool merge) { return merge ? "merge" : "split"; }
+
+bool parse_joint_fusion(const std::string& name) {
+  if (name == "consensus") return true;
+  if (name == "median") return false;
+  throw std::invalid_argument("unknown joint fusion '" + name + "' (consensus or median)");
+}
+
+const char* joint_fusion_name(bool consensus) { return consensus ? "consensus" : "median"; }
 
 PerceptionStep Pipeline::observe(const Frame& frame) {
   const int64_t v = grid().resolution;
@@ -41,6 +61,7 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
     history_ = models::initial_history(frame.voxels);
     return PerceptionStep{history_, false, -1, false, {}};
   }
+  const Frame prev = frame_;
   PerceptionStep step = perception_->update(history_, frame_, frame);
   ++steps_;
   history_ = step.history;
@@ -53,7 +74,12 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
       step.part_label = known;
     }
   }
-  if (step.has_joint && step.part_label >= 2) estimates_[step.part_label].push_back(step.joint);
+  if (step.has_joint && step.part_label >= 2) {
+    estimates_[step.part_label].push_back(step.joint);
+    if (config_.consensus_joint)
+      evidence_[step.part_label].push_back(
+          move_evidence(geometric_, prev, frame, history_labels(), step.part_label, grid()));
+  }
   if (have_last_action_ && !step.moved)
     failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal});
   have_last_action_ = false;
@@ -101,7 +127,9 @@ ArticulatedModel Pipeline::model(const std::string& object_id) const {
     part.name = "part_" + std::to_string(label);
     part.mesh = extract_part_mesh(h + label * vol, grid(), config_.mesh);
     part.has_joint = true;
-    part.joint = fuse_step_joints(steps);
+    part.joint = config_.consensus_joint
+                     ? consensus_joint(geometric_, steps, evidence_.at(label), grid())
+                     : fuse_step_joints(steps);
     m.parts.push_back(std::move(part));
   }
   return m;

@@ -21,6 +21,7 @@
 #include "infer/articulated_model.h"
 #include "infer/frame.h"
 #include "infer/inference_nets.h"
+#include "infer/joint_consensus.h"
 #include "infer/learned_perception.h"
 #include "infer/part_mesh.h"
 #include "infer/perception.h"
@@ -35,11 +36,17 @@ struct PipelineConfig {
   // A new part that turns about a known part's hinge and touches it is that part moved again (infer/same_hinge.h;
   // this project's deviation, docs/infer.md); false = every new label stays a part.
   bool merge_same_hinge = true;
+  // A part's final joint: the step reading that explains all its moves best (infer/joint_consensus.h; this
+  // project's deviation, docs/infer.md); false = the component-wise median of the step readings (the paper).
+  bool consensus_joint = true;
 };
 
 // `--same-hinge`: "merge" (merge_same_hinge) | "split"; throws std::invalid_argument otherwise.
 bool parse_same_hinge(const std::string& name);
 const char* same_hinge_name(bool merge);
+// `--joint-fusion`: "consensus" (consensus_joint) | "median"; throws std::invalid_argument otherwise.
+bool parse_joint_fusion(const std::string& name);
+const char* joint_fusion_name(bool consensus);
 
 class Pipeline {
  public:
@@ -72,7 +79,8 @@ class Pipeline {
   // Step estimates per part label (2..6), in step order.
   const std::map<int, std::vector<StepJoint>>& part_estimates() const { return estimates_; }
 
-  // Parts with at least one joint estimate become model parts with their fused joint (infer/joint_fusion.h);
+  // Parts with at least one joint estimate become model parts with their fused joint (infer/joint_consensus.h, or
+  // the median of infer/joint_fusion.h);
   // label 1 is the base; every part's mesh comes from its history channel (infer/part_mesh.h).
   ArticulatedModel model(const std::string& object_id = "object") const;
 
@@ -86,6 +94,8 @@ class Pipeline {
   Frame frame_;
   Tensor history_;
   std::map<int, std::vector<StepJoint>> estimates_;
+  HeuristicPerception geometric_;                       // scores joints on a move's change (consensus_joint)
+  std::map<int, std::vector<MoveEvidence>> evidence_;   // per part label, parallel to estimates_
   bool have_last_action_ = false;  // next_action() since the last observe()
   Action last_action_;
   std::vector<FailedPush> failed_;

@@ -8,8 +8,11 @@
 
 #include "infer/articulated_model.h"
 #include "infer/heuristic_perception.h"
+#include "infer/joint_consensus.h"
 #include "infer/joint_fit.h"
+#include "infer/joint_fusion.h"
 #include "infer/metrics.h"
+#include "infer/pipeline.h"
 #include "models/voxel_volume.h"
 
 using namespace sfa;
@@ -370,4 +373,49 @@ TEST(JointFit, TheReadingThatExplainsTheChangeIsKept) {
   EXPECT_EQ(best_fitting_joint(heuristic, change, {tilted, right}, fit.fractions[1] - fit.fractions[0]).index, 0);
   EXPECT_EQ(best_fitting_joint(heuristic, change, {right, tilted}).index, 0);
   EXPECT_THROW(best_fitting_joint(heuristic, change, {}), std::invalid_argument);
+}
+
+// infer/joint_consensus.h: a door opened and closed again, the opening's reading 40° off. The median of the two
+// readings sits between them; the reading that explains both moves is the hinge.
+TEST(JointConsensus, TheReadingThatExplainsEveryMoveWins) {
+  const Scene s = rotated_door(-30);
+  const HeuristicPerception heuristic(s.grid);
+  const std::vector<int32_t> labels(s.grid.num_voxels(), 2);  // only the door's voxels change
+  const MoveEvidence opening = move_evidence(heuristic, s.before, s.after, labels, 2, s.grid);
+  const MoveEvidence closing = move_evidence(heuristic, s.after, s.before, labels, 2, s.grid);
+  ASSERT_GT(opening.moved_points.size(), 50u);
+  ASSERT_GT(closing.moved_points.size(), 50u);
+  StepJoint closed;
+  closed.type = kRevolute;
+  closed.axis = s.axis;
+  closed.pivot = s.pivot;
+  closed.amount = 30 * M_PI / 180;
+  StepJoint tilted = closed;
+  tilted.axis = Eigen::AngleAxisd(40 * M_PI / 180, Vector3d::UnitX()) * s.axis;
+  tilted.amount = -30 * M_PI / 180;
+  // The amount about the true hinge, re-fitted on the opening: -30°.
+  EXPECT_NEAR(refit_amount(closed, opening, s.grid).amount * 180 / M_PI, -30.0, 2.0);
+  const PartJoint median = fuse_step_joints({tilted, closed});
+  EXPECT_GT(axis_angle_error_deg(median.axis, s.axis), 10.0);
+  const PartJoint fused = consensus_joint(heuristic, {tilted, closed}, {opening, closing}, s.grid);
+  RecordProperty("axis_error_deg", std::to_string(axis_angle_error_deg(fused.axis, s.axis)));
+  EXPECT_EQ(fused.type, kRevolute);
+  EXPECT_EQ(fused.num_estimates, 2);
+  EXPECT_LT(axis_angle_error_deg(fused.axis, s.axis), 1.0);
+  EXPECT_LT(axis_position_error(fused.pivot, fused.axis, s.pivot, s.axis), 0.02);
+  EXPECT_NEAR(fused.motion, 0.0, 3 * M_PI / 180);  // opened and closed again
+  EXPECT_NEAR((fused.observed_upper - fused.observed_lower) * 180 / M_PI, 30.0, 3.0);
+  // One reading is the reading; mismatched lengths and none are errors.
+  EXPECT_LT(axis_angle_error_deg(consensus_joint(heuristic, {closed}, {closing}, s.grid).axis, s.axis), 1e-9);
+  EXPECT_THROW(consensus_joint(heuristic, {closed}, {}, s.grid), std::invalid_argument);
+  EXPECT_THROW(consensus_joint(heuristic, {}, {}, s.grid), std::invalid_argument);
+}
+
+TEST(JointConsensus, FusionNames) {
+  EXPECT_TRUE(parse_joint_fusion("consensus"));
+  EXPECT_FALSE(parse_joint_fusion("median"));
+  EXPECT_STREQ(joint_fusion_name(true), "consensus");
+  EXPECT_STREQ(joint_fusion_name(false), "median");
+  EXPECT_TRUE(PipelineConfig{}.consensus_joint);  // the default
+  EXPECT_THROW(parse_joint_fusion("mean"), std::invalid_argument);
 }

@@ -13,7 +13,7 @@ namespace sfa::infer {
 
 MoveEvidence move_evidence(const HeuristicPerception& geometric, const Frame& prev, const Frame& cur,
                            const std::vector<int32_t>& labels_t, int label, const models::VoxelGrid& grid) {
-  const int64_t v = grid.resolution, vol = grid.num_voxels();
+  const int64_t vol = grid.num_voxels();
   if (static_cast<int64_t>(labels_t.size()) != vol)
     throw std::invalid_argument("move_evidence: " + std::to_string(labels_t.size()) + " labels for a grid of " +
                                 std::to_string(vol) + " voxels");
@@ -23,20 +23,9 @@ MoveEvidence move_evidence(const HeuristicPerception& geometric, const Frame& pr
   const float* occ_cur = cur.voxels.data<float>();
   m.occupied_prev.resize(vol);
   for (int64_t x = 0; x < vol; ++x) m.occupied_prev[x] = occ_prev[x] > 0;
-  const float* p = cur.points.data<float>();
-  const double size = grid.voxel_size();
-  for (int64_t i = 0; i < cur.points.size(0); ++i) {
-    int64_t idx[3];
-    bool inside = true;
-    for (int a = 0; a < 3; ++a) {
-      idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
-      inside = inside && idx[a] >= 0 && idx[a] < v;
-    }
-    if (!inside) continue;
-    const int64_t x = (idx[0] * v + idx[1]) * v + idx[2];
-    if (labels_t[x] == label && occ_cur[x] > 0 && occ_prev[x] <= 0)
-      m.moved_points.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
-  }
+  m.moved_points = points_in_voxels(cur.points, grid, [&](int64_t x) {
+    return labels_t[x] == label && occ_cur[x] > 0 && occ_prev[x] <= 0;
+  });
   return m;
 }
 

@@ -288,31 +288,15 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
   };
   j.pivot = j.type == kRevolute ? Eigen::Vector3d(e.pivot[0], e.pivot[1], e.pivot[2]) : part_centre();
   // The part's points at t that appeared at t: the moved surface.
-  auto moved_surface = [&]() {
-    std::vector<Eigen::Vector3f> out;
-    const float* p = cur.points.data<float>();
-    const int64_t n = cur.points.size(0);
-    const double size = grid.voxel_size();
-    for (int64_t i = 0; i < n; ++i) {
-      int64_t idx[3];
-      bool inside = true;
-      for (int a = 0; a < 3; ++a) {
-        idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
-        inside = inside && idx[a] >= 0 && idx[a] < v;
-      }
-      if (!inside) continue;
-      const int64_t x = (idx[0] * v + idx[1]) * v + idx[2];
-      if (lab[x] == best && change.appeared[x]) out.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
-    }
-    return out;
-  };
+  const std::vector<Eigen::Vector3f> moved_points =
+      points_in_voxels(cur.points, grid, [&](int64_t x) { return lab[x] == best && change.appeared[x]; });
   std::vector<uint8_t> occupied_prev(vol);
   {
     const float* occ = prev.voxels.data<float>();
     for (int64_t x = 0; x < vol; ++x) occupied_prev[x] = occ[x] > 0;
   }
   auto amount_of = [&](StepJoint c) {
-    c.amount = estimate_motion_amount(moved_surface(), occupied_prev, grid, c.type, c.axis, c.pivot).amount;
+    c.amount = estimate_motion_amount(moved_points, occupied_prev, grid, c.type, c.axis, c.pivot).amount;
     return c;
   };
   StepJoint chosen;

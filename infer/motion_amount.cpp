@@ -7,6 +7,25 @@
 #include "infer/articulated_model.h"
 
 namespace sfa::infer {
+
+std::vector<Eigen::Vector3f> points_in_voxels(const Tensor& points, const models::VoxelGrid& grid,
+                                              const std::function<bool(int64_t voxel)>& keep) {
+  std::vector<Eigen::Vector3f> out;
+  const float* p = points.data<float>();
+  const int64_t v = grid.resolution;
+  const double size = grid.voxel_size();
+  for (int64_t i = 0; i < points.size(0); ++i) {
+    int64_t idx[3];
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      idx[a] = static_cast<int64_t>(std::floor((p[9 * i + a] - grid.min[a]) / size));
+      inside = inside && idx[a] >= 0 && idx[a] < v;
+    }
+    if (inside && keep((idx[0] * v + idx[1]) * v + idx[2])) out.emplace_back(p[9 * i], p[9 * i + 1], p[9 * i + 2]);
+  }
+  return out;
+}
+
 namespace {
 
 struct Scorer {

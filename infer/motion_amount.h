@@ -7,9 +7,12 @@
 // so the motion is known to about a voxel).
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "models/model_config.h"
+#include "tensor/tensor.h"
 
 namespace sfa::infer {
 
@@ -17,6 +20,11 @@ struct MotionAmount {
   double amount = 0;  // rad about `axis` (right hand) or units along `axis`
   double score = 0;   // fraction of points explained, 0..1
 };
+
+// The xyz of the rows of `points` ([n, 9]: xyz first) whose voxel of `grid` is inside it and `keep`s: the moved
+// surface a motion amount is estimated from (the part's points in voxels newly occupied at t).
+std::vector<Eigen::Vector3f> points_in_voxels(const Tensor& points, const models::VoxelGrid& grid,
+                                              const std::function<bool(int64_t voxel)>& keep);
 
 // points: world positions at t; occupied_prev [v^3] (nonzero = occupied at t-1).
 MotionAmount estimate_motion_amount(const std::vector<Eigen::Vector3f>& points, const std::vector<uint8_t>& occupied_prev,

@@ -1,6 +1,7 @@
 #include "infer/joint_fit.h"
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <stdexcept>
 
 #include "infer/articulated_model.h"
@@ -31,6 +32,16 @@ JointFit best_fitting_joint(const HeuristicPerception& geometric, const ChangeRe
       fit.index = static_cast<int>(i);
     }
   return fit;
+}
+
+std::optional<Eigen::Vector3d> slide_instead_of_turn(const HeuristicPerception& geometric, const ChangeRegion& change,
+                                                     const StepJoint& turn, double share) {
+  if (turn.type != kRevolute || std::abs(turn.amount) <= kSlideMinTurnRad) return std::nullopt;
+  const double explained = geometric.surface_explained_fraction(change, motion_of_step_joint(turn));
+  if (explained < kSlideMinExplained) return std::nullopt;
+  const std::optional<Translation> t = geometric.translation_of_change(change);
+  if (!t || t->score < share * explained) return std::nullopt;
+  return t->translation;
 }
 
 }  // namespace sfa::infer

@@ -5,6 +5,8 @@
 // and the first opening agree), so each reading's rigid motion is scored on the changed surface
 // (HeuristicPerception::surface_explained_fraction) and the best one is kept.
 #pragma once
+#include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "infer/heuristic_perception.h"
@@ -25,5 +27,16 @@ struct JointFit {
 // the change (ties keep the earlier one). Throws std::invalid_argument on no candidate.
 JointFit best_fitting_joint(const HeuristicPerception& geometric, const ChangeRegion& change,
                             const std::vector<StepJoint>& candidates, double margin = 0.0);
+
+// A drawer slid out can register as a 90-180 deg flip of itself (a box's half-turn about the vertical midway
+// between its old and new places maps one onto the other) and JointNet may read a hinge too. A revolute reading
+// turning more than kSlideMinTurnRad whose motion explains at least kSlideMinExplained of the change is a slide
+// when a translation of the change (HeuristicPerception::translation_of_change) explains at least `share` as
+// much: that translation, else nullopt. A turn explaining less says nothing against a hinge (a lid's amount off),
+// and a small turn is nearly a translation anyway.
+constexpr double kSlideMinTurnRad = 0.5;
+constexpr double kSlideMinExplained = 0.5;
+std::optional<Eigen::Vector3d> slide_instead_of_turn(const HeuristicPerception& geometric, const ChangeRegion& change,
+                                                     const StepJoint& turn, double share);
 
 }  // namespace sfa::infer

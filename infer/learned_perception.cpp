@@ -299,6 +299,14 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
     c.amount = estimate_motion_amount(moved_points, occupied_prev, grid, c.type, c.axis, c.pivot).amount;
     return c;
   };
+  // A prismatic reading along a registered translation (the net's type probability kept).
+  auto slide_along = [&](const Eigen::Vector3d& translation) {
+    StepJoint c = j;
+    c.type = kPrismatic;
+    c.axis = translation.normalized();
+    c.pivot = part_centre();
+    return amount_of(c);
+  };
   StepJoint chosen;
   const bool hybrid_like = config_.joint_readout == JointReadout::Hybrid || config_.joint_readout == JointReadout::Fit;
   if (hybrid_like && g.has_joint) {
@@ -312,15 +320,17 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
       chosen = g.joint;
       chosen.prismatic_probability = e.prismatic_probability;
     } else {
-      chosen = j;
-      chosen.type = kPrismatic;
-      chosen.axis = t->translation.normalized();
-      chosen.pivot = part_centre();
-      chosen = amount_of(chosen);
+      chosen = slide_along(t->translation);
     }
   } else {
     chosen = amount_of(j);
   }
+  // Fit: a large turn that a translation explains about as well is a slide, whatever JointNet's type.
+  if (config_.joint_readout == JointReadout::Fit && chosen.type == kRevolute &&
+      std::abs(chosen.amount) > kSlideMinTurnRad)  // (checked again inside; skips the change region)
+    if (const std::optional<Eigen::Vector3d> t =
+            slide_instead_of_turn(geometric_, geometric_.change_region(prev, cur), chosen, kTranslationScoreShare))
+      chosen = slide_along(*t);
   // Fit: JointNet's hinge where the registration's is off it, if its motion explains more of the change.
   if (config_.joint_readout == JointReadout::Fit && g.has_joint && j.type == kRevolute && chosen.type == kRevolute &&
       std::acos(std::min(1.0, std::abs(j.axis.dot(chosen.axis)))) * 180.0 / M_PI > kFitMinAxisDeg) {

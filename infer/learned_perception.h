@@ -28,7 +28,9 @@ namespace sfa::infer {
 //  * Fit (the default): Hybrid, and where it gives the registration's hinge and JointNet reads a hinge more than
 //    kFitMinAxisDeg off it, the one whose motion (JointNet's with its own amount) explains more of the changed
 //    surface (infer/joint_fit.h). The registration starts from the identity and settles on a wrong screw on some
-//    re-moves (a lid opened again: 40 deg off, where JointNet and the first opening agree).
+//    re-moves (a lid opened again: 40 deg off, where JointNet and the first opening agree). And a large turn that
+//    a translation explains at least kTranslationScoreShare as well is a slide (slide_instead_of_turn,
+//    infer/joint_fit.h: a drawer registered as a 90 deg flip of itself, read as a hinge by JointNet too).
 enum class JointReadout { Net, Geometric, Hybrid, Fit };
 const char* joint_readout_name(JointReadout r);
 JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric" | "hybrid" | "fit"; throws otherwise

@@ -375,6 +375,59 @@ TEST(JointFit, TheReadingThatExplainsTheChangeIsKept) {
   EXPECT_THROW(best_fitting_joint(heuristic, change, {}), std::invalid_argument);
 }
 
+// slide_instead_of_turn: a drawer pulled out along +x is explained as well by a half-turn about the vertical
+// midway between its old and new places (a box maps onto itself under a half-turn about its own vertical axis),
+// the registration's "flip"; the slide wins. A door's true 45° turn stays a turn, and so do a turn that
+// explains too little of the change and a small turn.
+TEST(JointFit, ALargeTurnThatATranslationExplainsAsWellIsASlide) {
+  Scene s;
+  s.grid.resolution = 48;
+  const Vector3d pull_by(0.4, 0.0, 0.0);
+  const std::pair<Vector3f, Vector3f> drawer{{0.1f, 0.1f, -0.3f}, {0.5f, 0.5f, -0.1f}};
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
+  s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
+  const HeuristicPerception heuristic(s.grid);
+  const ChangeRegion change = heuristic.change_region(s.before, s.after);
+  StepJoint flip;
+  flip.type = kRevolute;
+  flip.axis = Vector3d::UnitZ();
+  flip.pivot = Vector3d(0.5, 0.3, 0.0);  // midway between the box's centres (0.3, 0.3) and (0.7, 0.3)
+  flip.amount = M_PI;
+  const double flip_explains = heuristic.surface_explained_fraction(change, motion_of_step_joint(flip));
+  RecordProperty("flip_explains", std::to_string(flip_explains));
+  ASSERT_GE(flip_explains, kSlideMinExplained);
+  const std::optional<Vector3d> slide = slide_instead_of_turn(heuristic, change, flip, kTranslationScoreShare);
+  ASSERT_TRUE(slide.has_value());
+  EXPECT_LT(axis_angle_error_deg(*slide, pull_by), 3.0) << slide->transpose();
+  EXPECT_NEAR(slide->norm(), 0.4, 0.04);
+  // A turn of at most kSlideMinTurnRad stays a turn.
+  StepJoint small = flip;
+  small.amount = kSlideMinTurnRad;
+  EXPECT_FALSE(slide_instead_of_turn(heuristic, change, small, kTranslationScoreShare).has_value());
+  // A turn that explains little of the change (its pivot far off) says nothing against a hinge.
+  StepJoint poor = flip;
+  poor.pivot = Vector3d(-0.8, -0.8, 0.0);
+  ASSERT_LT(heuristic.surface_explained_fraction(change, motion_of_step_joint(poor)), kSlideMinExplained);
+  EXPECT_FALSE(slide_instead_of_turn(heuristic, change, poor, kTranslationScoreShare).has_value());
+  StepJoint prismatic = flip;
+  prismatic.type = kPrismatic;
+  EXPECT_FALSE(slide_instead_of_turn(heuristic, change, prismatic, kTranslationScoreShare).has_value());
+
+  // The door's true 45° turn: no translation explains 80 % as much of it.
+  const Scene d = rotated_door(-45);
+  const ChangeRegion door_change = heuristic.change_region(d.before, d.after);
+  StepJoint door;
+  door.type = kRevolute;
+  door.axis = d.axis;
+  door.pivot = d.pivot;
+  door.amount = -45 * M_PI / 180;
+  const double door_explains = heuristic.surface_explained_fraction(door_change, motion_of_step_joint(door));
+  RecordProperty("door_turn_explains", std::to_string(door_explains));
+  ASSERT_GE(door_explains, kSlideMinExplained);  // so the translation is what decides
+  EXPECT_FALSE(slide_instead_of_turn(heuristic, door_change, door, kTranslationScoreShare).has_value());
+}
+
 // infer/joint_consensus.h: a door opened and closed again, the opening's reading 40° off. The median of the two
 // readings sits between them; the reading that explains both moves is the hinge.
 TEST(JointConsensus, TheReadingThatExplainsEveryMoveWins) {

@@ -135,6 +135,27 @@ Scene rotated_door(double degrees) {
   return s;
 }
 
+// The true step joint of rotated_door(degrees).
+StepJoint door_turn(const Scene& s, double degrees) {
+  StepJoint j;
+  j.type = kRevolute;
+  j.axis = s.axis;
+  j.pivot = s.pivot;
+  j.amount = degrees * M_PI / 180;
+  return j;
+}
+
+// A drawer box beside the base block, pulled out by `pull_by`.
+Scene pulled_drawer(const Vector3d& pull_by) {
+  Scene s;
+  s.grid.resolution = 48;
+  const std::pair<Vector3f, Vector3f> drawer{{0.1f, 0.1f, -0.3f}, {0.5f, 0.5f, -0.1f}};
+  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
+  s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
+  s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
+  return s;
+}
+
 }  // namespace
 
 TEST(HeuristicJoint, ScrewAxisOfAKnownRotation) {
@@ -246,13 +267,8 @@ TEST(HeuristicPerception, TranslatedDrawerIsPrismatic) {
 }
 
 TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
-  Scene s;
-  s.grid.resolution = 48;
   const Vector3d pull_by(0.4, 0.05, 0.0);  // out of the base along +x, as a procedural drawer
-  const std::pair<Vector3f, Vector3f> drawer{{0.1f, 0.1f, -0.3f}, {0.5f, 0.5f, -0.1f}};
-  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
-  s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
-  s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
+  const Scene s = pulled_drawer(pull_by);
   const HeuristicPerception heuristic(s.grid);
   const ChangeRegion change = heuristic.change_region(s.before, s.after);
   const std::optional<Translation> found = heuristic.translation_of_change(change);
@@ -349,11 +365,7 @@ TEST(JointFit, TheReadingThatExplainsTheChangeIsKept) {
   const Scene s = rotated_door(-30);
   const HeuristicPerception heuristic(s.grid);
   const ChangeRegion change = heuristic.change_region(s.before, s.after);
-  StepJoint right;
-  right.type = kRevolute;
-  right.axis = s.axis;
-  right.pivot = s.pivot;
-  right.amount = -30 * M_PI / 180;
+  const StepJoint right = door_turn(s, -30);
   StepJoint tilted = right;  // the hinge turned 40° about x: a registration that settled on a wrong screw
   tilted.axis = Eigen::AngleAxisd(40 * M_PI / 180, Vector3d::UnitX()) * s.axis;
   StepJoint slide;  // a drawer's reading of the same change
@@ -380,13 +392,8 @@ TEST(JointFit, TheReadingThatExplainsTheChangeIsKept) {
 // the registration's "flip"; the slide wins. A door's true 45° turn stays a turn, and so do a turn that
 // explains too little of the change and a small turn.
 TEST(JointFit, ALargeTurnThatATranslationExplainsAsWellIsASlide) {
-  Scene s;
-  s.grid.resolution = 48;
   const Vector3d pull_by(0.4, 0.0, 0.0);
-  const std::pair<Vector3f, Vector3f> drawer{{0.1f, 0.1f, -0.3f}, {0.5f, 0.5f, -0.1f}};
-  const Eigen::Isometry3d still = Eigen::Isometry3d::Identity();
-  s.before = observe({kBase, drawer}, {still, still}, 5, s.grid);
-  s.after = observe({kBase, drawer}, {still, Eigen::Isometry3d(Eigen::Translation3d(pull_by))}, 6, s.grid);
+  const Scene s = pulled_drawer(pull_by);
   const HeuristicPerception heuristic(s.grid);
   const ChangeRegion change = heuristic.change_region(s.before, s.after);
   StepJoint flip;
@@ -417,11 +424,7 @@ TEST(JointFit, ALargeTurnThatATranslationExplainsAsWellIsASlide) {
   // The door's true 45° turn: no translation explains 80 % as much of it.
   const Scene d = rotated_door(-45);
   const ChangeRegion door_change = heuristic.change_region(d.before, d.after);
-  StepJoint door;
-  door.type = kRevolute;
-  door.axis = d.axis;
-  door.pivot = d.pivot;
-  door.amount = -45 * M_PI / 180;
+  const StepJoint door = door_turn(d, -45);
   const double door_explains = heuristic.surface_explained_fraction(door_change, motion_of_step_joint(door));
   RecordProperty("door_turn_explains", std::to_string(door_explains));
   ASSERT_GE(door_explains, kSlideMinExplained);  // so the translation is what decides

@@ -104,7 +104,7 @@ TEST(EvalReport, TablesFromTwoHandMadeResults) {
   std::ofstream(dir / "sfa.json") << result_json("sfa", 0.8, 0.75, 2.0, 0.05);
   std::ofstream(dir / "heuristic.json") << result_json("heuristic", 0.4, 0.5, 30.0, 0.5);
   const std::vector<EpisodeScore> scores = {read_score_json(dir / "sfa.json"), read_score_json(dir / "heuristic.json")};
-  ReportContext context{"sfa eval --objects procedural:train --count 1", {"sfa", "heuristic"}};
+  ReportContext context{"sfa eval --objects procedural:train --count 1", {"sfa", "heuristic"}, {}};
   write_report(dir, scores, context);
   const std::string md = sfa::core::read_text(dir / "report.md"), csv = sfa::core::read_text(dir / "report.csv");
   EXPECT_NE(md.find("Command: `sfa eval --objects procedural:train --count 1`"), std::string::npos);

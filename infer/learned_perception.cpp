@@ -307,16 +307,22 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
     c.pivot = part_centre();
     return amount_of(c);
   };
+  // The step's changed surface (HeuristicPerception::change_region), made once, when a check below needs it.
+  std::optional<ChangeRegion> change_region;
+  auto step_change = [&]() -> const ChangeRegion& {
+    if (!change_region) change_region = geometric_.change_region(prev, cur);
+    return *change_region;
+  };
   StepJoint chosen;
   const bool hybrid_like = config_.joint_readout == JointReadout::Hybrid || config_.joint_readout == JointReadout::Fit;
   if (hybrid_like && g.has_joint) {
     // The registration's joint, unless the net says prismatic and a translation alone explains the change about
     // as well as the registration's rotation does: a drawer sliding along itself fits a spurious rotation.
-    const ChangeRegion change = j.type == kPrismatic && g.joint.type == kRevolute ? geometric_.change_region(prev, cur)
-                                                                                  : ChangeRegion{};
-    const std::optional<Translation> t = geometric_.translation_of_change(change);
-    if (!t ||
-        t->score < kTranslationScoreShare * geometric_.surface_explained_fraction(change, motion_of_step_joint(g.joint))) {
+    const std::optional<Translation> t = j.type == kPrismatic && g.joint.type == kRevolute
+                                             ? geometric_.translation_of_change(step_change())
+                                             : std::nullopt;
+    if (!t || t->score < kTranslationScoreShare *
+                             geometric_.surface_explained_fraction(step_change(), motion_of_step_joint(g.joint))) {
       chosen = g.joint;
       chosen.prismatic_probability = e.prismatic_probability;
     } else {
@@ -329,13 +335,13 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
   if (config_.joint_readout == JointReadout::Fit && chosen.type == kRevolute &&
       std::abs(chosen.amount) > kSlideMinTurnRad)  // (checked again inside; skips the change region)
     if (const std::optional<Eigen::Vector3d> t =
-            slide_instead_of_turn(geometric_, geometric_.change_region(prev, cur), chosen, kTranslationScoreShare))
+            slide_instead_of_turn(geometric_, step_change(), chosen, kTranslationScoreShare))
       chosen = slide_along(*t);
   // Fit: JointNet's hinge where the registration's is off it, if its motion explains more of the change.
   if (config_.joint_readout == JointReadout::Fit && g.has_joint && j.type == kRevolute && chosen.type == kRevolute &&
       std::acos(std::min(1.0, std::abs(j.axis.dot(chosen.axis)))) * 180.0 / M_PI > kFitMinAxisDeg) {
     const StepJoint net = amount_of(j);
-    if (best_fitting_joint(geometric_, geometric_.change_region(prev, cur), {chosen, net}).index == 1) chosen = net;
+    if (best_fitting_joint(geometric_, step_change(), {chosen, net}).index == 1) chosen = net;
   }
   step.joint = chosen;
   return step;

@@ -30,7 +30,8 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
   cmd.add_option("--joint-readout", o.joint_readout,
                  "net (the paper: JointNet read back over the moved part) | geometric (the moved surface's rigid "
                  "motion) | hybrid (the net's type, the motion's axis) | fit (hybrid, or the net's hinge where its "
-                 "motion explains the change better; docs/infer.md)")
+                 "motion explains the change better, and a large turn that a slide explains as well read as a "
+                 "slide; docs/infer.md)")
       ->capture_default_str();
   cmd.add_option("--moved-part", o.moved_part,
                  "which part moved: net (the aggregation net's label, the paper) | vacated (a new label when the "

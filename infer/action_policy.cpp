@@ -79,6 +79,20 @@ PushDirection parse_push_direction(const std::string& name) {
   throw std::invalid_argument("unknown push direction '" + name + "' (flow or normal)");
 }
 
+void discount_failed_directions(const std::vector<float>& flow, const std::vector<FailedPush>& failed,
+                                float cos_within, double factor, std::vector<double>& scores) {
+  if (flow.size() != 3 * scores.size())
+    throw std::invalid_argument("discount_failed_directions: " + std::to_string(flow.size()) + " flow values for " +
+                                std::to_string(scores.size()) + " scores");
+  for (size_t i = 0; i < scores.size(); ++i) {
+    const Eigen::Vector3f d(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]);
+    if (d.norm() <= 1e-9f) continue;  // no direction predicted: nothing to compare
+    const Eigen::Vector3f u = d.normalized();
+    for (const FailedPush& f : failed)
+      if (f.direction.dot(u) >= cos_within) scores[i] *= factor;  // once per failed push that went this way
+  }
+}
+
 namespace {
 
 // The push given a hold (fills the push fields of `a`): the point of largest push score, with the push memory.
@@ -88,9 +102,13 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
   const Tensor output = push.forward(models::make_push_input(frame.points, at_points, h));
-  const std::vector<double> scores = smoothed_scores(frame, models::push_scores(output, head), config.score_radius);
   const std::vector<float> flow = models::split_push_output(output, head).flow.to_vector<float>();
   auto flow_at = [&](int64_t i) { return Eigen::Vector3f(flow[3 * i], flow[3 * i + 1], flow[3 * i + 2]); };
+  const float direction_cos = static_cast<float>(std::cos(config.direction_memory_deg * M_PI / 180.0));
+  std::vector<double> raw = models::push_scores(output, head);
+  if (config.push_memory && config.direction_discount != 1.0)
+    discount_failed_directions(flow, failed, direction_cos, config.direction_discount, raw);
+  const std::vector<double> scores = smoothed_scores(frame, raw, config.score_radius);
   // Push memory: near earlier failed pushes, +1 = push as predicted, -1 = the other sign (only the predicted
   // sign failed there), 0 = skip (both signs failed there, the point is on a failed push's face, or a failed push
   // nearby went the way this point's would).
@@ -99,7 +117,6 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
     return config.face_memory && f.normal.squaredNorm() > 0.25f && std::abs(f.normal.dot(normal)) >= face_cos &&
            std::abs(f.normal.dot(p - f.point)) <= config.face_plane_offset;
   };
-  const float direction_cos = static_cast<float>(std::cos(config.direction_memory_deg * M_PI / 180.0));
   auto same_direction_nearby = [&](const FailedPush& f, const Eigen::Vector3f& p, const Eigen::Vector3f& d) {
     return config.direction_memory_radius > 0 && (f.point - p).norm() <= config.direction_memory_radius &&
            d.norm() > 1e-9f && f.direction.dot(d.normalized()) >= direction_cos;

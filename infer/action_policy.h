@@ -3,7 +3,8 @@
 //    push = the point of largest push score (models::push_scores), direction = its predicted flow's;
 //    with push memory (this project's deviation, docs/infer.md) a push that moved nothing is not repeated: near a
 //    failed push the other sign is tried, and once both failed there the region is skipped; with face memory the
-//    failed push's whole face is skipped at once, with direction memory the same direction nearby; with score smoothing the push point is the one whose
+//    failed push's whole face is skipped at once, with direction memory the same direction nearby, and with the
+//    direction discount that direction scores less everywhere; with score smoothing the push point is the one whose
 //    neighbourhood scores highest, not a single point's spike;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
 // `fixed_hold` >= 0: hold that row instead of drawing from the hold net (which then does not run).
@@ -65,6 +66,12 @@ struct LearnedPolicyConfig {
   // A table top that reads as a lid is pushed up on its top, then on its rims: one "lift here" rule per region.
   double direction_memory_radius = 0.5;
   double direction_memory_deg = 30.0;
+  // Direction discount (this project's deviation, docs/infer.md; needs push_memory; 1 = off): after each failed
+  // push, the push score of every point whose predicted direction is within direction_memory_deg of that push's
+  // is multiplied by this factor, wherever the point is. The push net reads a table top as a lid: lifted at one
+  // corner and failed, the top's other corners (beyond direction_memory_radius) would be lifted next; with the
+  // discount the drawer fronts, scored far lower, get their turn after one or two failed lifts.
+  double direction_discount = 0.1;
   // Score smoothing (this project's deviation, docs/infer.md): the push point maximises the mean push score of
   // the points within this radius (normalised units) instead of the score of one point; 0 = the paper's argmax.
   double score_radius = 0.1;
@@ -82,6 +89,12 @@ struct FailedPush {
 // Each point's score replaced by the mean score of the points within `radius` of it (itself included; PCL's
 // kd-tree). radius <= 0 returns the scores unchanged.
 std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double>& scores, double radius);
+
+// The direction discount: scores[i] is multiplied by `factor` once for every failed push whose direction has a
+// cosine of at least `cos_within` with point i's predicted flow (flow: 3 floats per point; a zero flow is left
+// alone). Throws when flow and scores disagree in length.
+void discount_failed_directions(const std::vector<float>& flow, const std::vector<FailedPush>& failed,
+                                float cos_within, double factor, std::vector<double>& scores);
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,

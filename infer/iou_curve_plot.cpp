@@ -19,7 +19,8 @@ const Named kColours[] = {{"blue", {0.12f, 0.47f, 0.71f}},  {"orange", {1.0f, 0.
                           {"purple", {0.58f, 0.4f, 0.74f}}, {"brown", {0.55f, 0.34f, 0.29f}},
                           {"pink", {0.89f, 0.47f, 0.76f}},  {"grey", {0.5f, 0.5f, 0.5f}},
                           {"olive", {0.74f, 0.74f, 0.13f}}, {"cyan", {0.09f, 0.75f, 0.81f}},
-                          {"navy", {0.1f, 0.1f, 0.5f}},     {"black", {0.0f, 0.0f, 0.0f}}};  // one per eval method
+                          {"navy", {0.1f, 0.1f, 0.5f}},     {"black", {0.0f, 0.0f, 0.0f}},
+                          {"teal", {0.0f, 0.5f, 0.5f}}};  // one per eval method
 constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 
 // A line of width ~3 px by stepping along its longer extent.

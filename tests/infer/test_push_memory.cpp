@@ -202,3 +202,49 @@ TEST(DirectionMemory, NoPushNearbyTheWayAFailedOneWent) {
   const Action off = act(f, c, failed);
   EXPECT_EQ(off.push_index, first.push_index);
 }
+
+TEST(DirectionDiscount, ByHandOncePerFailedPushThatWentThatWay) {
+  // Three points: flow +z, flow +x, no flow; failed pushes +z (twice) and -x.
+  const std::vector<float> flow{0, 0, 2, 0.5f, 0, 0, 0, 0, 0};
+  const std::vector<FailedPush> failed{{Eigen::Vector3f(5, 5, 5), Eigen::Vector3f::UnitZ()},
+                                       {Eigen::Vector3f(-5, 0, 0), Eigen::Vector3f::UnitZ()},
+                                       {Eigen::Vector3f(0, 0, 0), -Eigen::Vector3f::UnitX()}};
+  std::vector<double> scores{1.0, 0.8, 0.6};
+  discount_failed_directions(flow, failed, static_cast<float>(std::cos(30 * M_PI / 180)), 0.25, scores);
+  EXPECT_DOUBLE_EQ(scores[0], 1.0 * 0.25 * 0.25);  // both +z failures, however far away
+  EXPECT_DOUBLE_EQ(scores[1], 0.8);                 // +x: the failed -x push went the other way
+  EXPECT_DOUBLE_EQ(scores[2], 0.6);                 // no predicted direction
+  // 29 degrees off a failed push is within 30, 31 is not.
+  const float c30 = static_cast<float>(std::cos(30 * M_PI / 180));
+  for (const double deg : {29.0, 31.0}) {
+    const double r = deg * M_PI / 180;
+    std::vector<double> s{1.0};
+    discount_failed_directions({static_cast<float>(std::sin(r)), 0, static_cast<float>(std::cos(r))},
+                               {{Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ()}}, c30, 0.5, s);
+    EXPECT_DOUBLE_EQ(s[0], deg < 30 ? 0.5 : 1.0) << deg;
+  }
+  std::vector<double> two{1.0, 1.0};
+  EXPECT_THROW(discount_failed_directions(flow, failed, c30, 0.5, two), std::invalid_argument);
+}
+
+TEST(DirectionDiscount, AFailedDirectionScoresLessEverywhere) {
+  Fixture f = make_fixture();
+  LearnedPolicyConfig c;
+  const Action first = act(f, c, {});
+  // The same direction failed far outside the frame: no point, face or direction memory reaches it.
+  const std::vector<FailedPush> far_away{{Eigen::Vector3f(10, 10, 10), first.push_direction}};
+  c.direction_discount = 0.25;
+  const Action second = act(f, c, far_away);
+  if (second.push_direction.dot(first.push_direction) >= std::cos(30 * M_PI / 180)) {
+    // The tiny net's flows all point alike: every score is quartered, the same point wins at a quarter.
+    EXPECT_EQ(second.push_index, first.push_index);
+    EXPECT_NEAR(second.push_score, 0.25 * first.push_score, 1e-9 * first.push_score);
+  } else {
+    EXPECT_NE(second.push_index, first.push_index);  // a point whose flow goes another way won
+  }
+  // Off (1): the failed push far away changes nothing.
+  c.direction_discount = 1;
+  const Action off = act(f, c, far_away);
+  EXPECT_EQ(off.push_index, first.push_index);
+  EXPECT_DOUBLE_EQ(off.push_score, first.push_score);
+}

@@ -44,6 +44,13 @@ Eigen::Vector3f normal_of(const Frame& f, int i) {
   return {p[3], p[4], p[5]};
 }
 
+// The history label at row i: argmax over the channels of H_t sampled at the points ([n, 7]).
+int label_at(const Tensor& at_points, int i) {
+  const int64_t c = at_points.size(1);
+  const float* h = at_points.data<float>() + c * static_cast<int64_t>(i);
+  return static_cast<int>(std::max_element(h, h + c) - h);
+}
+
 }  // namespace
 
 std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double>& scores, double radius) {
@@ -97,7 +104,8 @@ namespace {
 
 // The push given a hold (fills the push fields of `a`): the point of largest push score, with the push memory.
 void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& at_points,
-                 const LearnedPolicyConfig& config, nn::Rng& rng, const std::vector<FailedPush>& failed, Action& a) {
+                 const LearnedPolicyConfig& config, nn::Rng& rng, const std::vector<FailedPush>& failed,
+                 const std::vector<KnownPart>& known, Action& a) {
   const int64_t n = frame.points.size(0);
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
@@ -152,6 +160,24 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   a.push_normal = normal;
   if (config.push_direction == PushDirection::Normal && normal.norm() > 1e-6f)
     d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
+  if (config.known_part_push == KnownPartPush::Joint && !known.empty() && d.norm() > 1e-12f) {
+    const int label = label_at(at_points, a.push_index);
+    for (const KnownPart& k : known) {
+      if (k.label != label) continue;
+      std::optional<Eigen::Vector3f> along = joint_push_direction(k.joint, a.push_point, d, config.small_turn,
+                                                                  config.small_slide, config.min_lever);
+      if (!along) break;
+      // Near a failed push that went this way, the other way (as the push memory does for the net's direction).
+      for (const FailedPush& f : failed)
+        if (config.push_memory && (f.point - a.push_point).norm() <= config.memory_radius &&
+            f.direction.dot(*along) >= direction_cos) {
+          *along = -*along;
+          break;
+        }
+      d = *along;
+      break;
+    }
+  }
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
 }
 
@@ -167,7 +193,8 @@ HoldRule parse_hold_rule(const std::string& name) {
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
-                      const std::vector<FailedPush>& failed, int fixed_hold) {
+                      const std::vector<FailedPush>& failed, int fixed_hold,
+                      const std::vector<KnownPart>& known) {
   check_frame(frame);
   NoGrad no_grad;
   const models::VoxelGrid& grid = hold.config().grid;
@@ -200,7 +227,7 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     if (!logits.empty()) a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[i])));
   };
   set_hold(a.hold_index);
-  choose_push(push, frame, at_points, config, rng, failed, a);
+  choose_push(push, frame, at_points, config, rng, failed, known, a);
   if (config.hold_rule == HoldRule::Far && !top.empty()) {
     // Of the hold candidates, the one farthest from that push (ties to the better score), then the push again.
     int far = top[0];
@@ -209,7 +236,7 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
         far = i;
     if (far != a.hold_index) {
       set_hold(far);
-      choose_push(push, frame, at_points, config, rng, failed, a);
+      choose_push(push, frame, at_points, config, rng, failed, known, a);
     }
   }
   return a;

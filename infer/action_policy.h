@@ -8,6 +8,7 @@
 //    neighbourhood scores highest, not a single point's spike;
 //  * random (the Random-Act baseline): uniform hold and push points (distinct), a uniform direction on the sphere.
 // `fixed_hold` >= 0: hold that row instead of drawing from the hold net (which then does not run).
+// `known`: the parts perception has a joint for (used by LearnedPolicyConfig::known_part_push).
 // The oracle (GT-Act) needs the simulator's ground truth and lives in the simulated driver (infer/episode.cpp).
 #pragma once
 #include <Eigen/Core>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "infer/known_part_push.h"
 #include "infer/perception.h"
 #include "models/action_nets.h"
 #include "nn/init.h"
@@ -77,6 +79,13 @@ struct LearnedPolicyConfig {
   double score_radius = 0.1;
   PushDirection push_direction = PushDirection::Flow;
   HoldRule hold_rule = HoldRule::Draw;
+  // Known-part push (this project's deviation, docs/infer.md; infer/known_part_push.h): a push whose point lies
+  // on a part with a joint estimate (argmax H_t at the point) goes along that joint's motion there, carrying on
+  // a motion under small_turn / small_slide, else on the net's side; within min_lever of a hinge, as the net says.
+  KnownPartPush known_part_push = KnownPartPush::Joint;
+  double small_turn = 0.3;    // rad
+  double small_slide = 0.1;   // normalised units
+  double min_lever = 0.05;    // normalised units
 };
 
 // A push after which perception saw no motion.
@@ -98,7 +107,8 @@ void discount_failed_directions(const std::vector<float>& flow, const std::vecto
 
 Action learned_action(const models::HoldNet& hold, const models::PushNet& push, const Frame& frame,
                       const Tensor& history, const LearnedPolicyConfig& config, nn::Rng& rng,
-                      const std::vector<FailedPush>& failed = {}, int fixed_hold = -1);
+                      const std::vector<FailedPush>& failed = {}, int fixed_hold = -1,
+                      const std::vector<KnownPart>& known = {});
 Action random_action(const Frame& frame, nn::Rng& rng);
 
 }  // namespace sfa::infer

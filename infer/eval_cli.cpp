@@ -43,10 +43,11 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--out", job->out_dir, "output folder (a rerun resumes it)")->capture_default_str();
   cmd->add_option("--methods", *methods,
                   "comma-separated subset of sfa,gt-act,random-act,no-history,heuristic,no-memory,point-memory,no-discount,"
-                  "normal-push,flow-push,gt-hold,far-hold,draw-hold (variants of sfa's policy, not in the default set: "
+                  "net-push,normal-push,flow-push,gt-hold,far-hold,draw-hold (variants of sfa's policy, not in the default set: "
                   "no-memory = without the push memory, the paper's; point-memory = the point memory alone, no face or "
                   "direction memory, no direction discount, no score smoothing (docs/infer.md); no-discount = without the "
-                  "direction discount; normal-push / flow-push = push along the surface normal / "
+                  "direction discount; net-push = a push on a part with a joint estimate as the push net says, not along "
+                  "the joint; normal-push / flow-push = push along the surface normal / "
                   "the predicted flow; far-hold / draw-hold = hold the top-k candidate farthest from the push / a uniform draw of them; gt-hold = a "
                   "diagnostic: hold a random base point, push with the learned net)")
       ->capture_default_str();

@@ -50,8 +50,10 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
     o.pipeline.policy.direction_memory_radius = 0;
     o.pipeline.policy.score_radius = 0;
     o.pipeline.policy.direction_discount = 1;
+    o.pipeline.policy.known_part_push = KnownPartPush::Net;
   }
-  if (method == "no-discount") o.pipeline.policy.direction_discount = 1;  // sfa's policy before 2026-12-22 (fifth)
+  if (method == "no-discount") o.pipeline.policy.direction_discount = 1;  // sfa without the direction discount
+  if (method == "net-push") o.pipeline.policy.known_part_push = KnownPartPush::Net;  // sfa before 2026-12-25
   if (method == "normal-push") o.pipeline.policy.push_direction = PushDirection::Normal;
   if (method == "flow-push") o.pipeline.policy.push_direction = PushDirection::Flow;
   if (method == "gt-hold") o.oracle_hold = true;  // a diagnostic: sfa's push with a GT base hold
@@ -81,7 +83,7 @@ std::string job_text(const EvalJob& job) {
 
 const std::vector<std::string>& eval_method_names() {
   static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
-                                                 "no-memory", "point-memory", "no-discount", "normal-push", "flow-push", "gt-hold",
+                                                 "no-memory", "point-memory", "no-discount", "net-push", "normal-push", "flow-push", "gt-hold",
                                                  "far-hold", "draw-hold"};
   return names;
 }

@@ -97,9 +97,19 @@ PerceptionStep Pipeline::observe_cloud(const RecordedCloud& cloud, const char* w
   return observe(frame_from_cloud(cloud, config_.observation, grid(), static_cast<uint32_t>(seed_ + 7919u * steps_), what));
 }
 
+PartJoint Pipeline::fused_joint(int label) const {
+  const std::vector<StepJoint>& steps = estimates_.at(label);
+  return config_.consensus_joint ? consensus_joint(geometric_, steps, evidence_.at(label), grid())
+                                 : fuse_step_joints(steps);
+}
+
 Action Pipeline::next_action(int hold_index) {
   if (!started()) throw std::logic_error("Pipeline::next_action: observe() the object first");
-  last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_, hold_index);
+  std::vector<KnownPart> known;
+  if (config_.policy.known_part_push == KnownPartPush::Joint)
+    for (const auto& [label, steps] : estimates_) known.push_back({label, fused_joint(label)});
+  last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_, hold_index,
+                                known);
   have_last_action_ = true;
   return last_action_;
 }
@@ -127,9 +137,7 @@ ArticulatedModel Pipeline::model(const std::string& object_id) const {
     part.name = "part_" + std::to_string(label);
     part.mesh = extract_part_mesh(h + label * vol, grid(), config_.mesh);
     part.has_joint = true;
-    part.joint = config_.consensus_joint
-                     ? consensus_joint(geometric_, steps, evidence_.at(label), grid())
-                     : fuse_step_joints(steps);
+    part.joint = fused_joint(label);
     m.parts.push_back(std::move(part));
   }
   return m;

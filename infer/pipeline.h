@@ -83,6 +83,8 @@ class Pipeline {
   // the median of infer/joint_fusion.h);
   // label 1 is the base; every part's mesh comes from its history channel (infer/part_mesh.h).
   ArticulatedModel model(const std::string& object_id = "object") const;
+  // A part's joint from its step estimates so far (consensus or median, as model() fuses them).
+  PartJoint fused_joint(int label) const;
 
  private:
   InferenceNets nets_;

@@ -160,16 +160,17 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
   a.push_normal = normal;
   if (config.push_direction == PushDirection::Normal && normal.norm() > 1e-6f)
     d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
+  const int label = label_at(at_points, a.push_index);
+  a.push_label = label;
   if (config.known_part_push == KnownPartPush::Joint && !known.empty() && d.norm() > 1e-12f) {
-    const int label = label_at(at_points, a.push_index);
     for (const KnownPart& k : known) {
       if (k.label != label) continue;
-      std::optional<Eigen::Vector3f> along = joint_push_direction(k.joint, a.push_point, d, config.small_turn,
+      std::optional<Eigen::Vector3f> along = known_part_direction(k, a.push_point, d, failed, config.small_turn,
                                                                   config.small_slide, config.min_lever);
       if (!along) break;
-      // Near a failed push that went this way, the other way (as the push memory does for the net's direction).
+      // Near an unlabelled failed push that went this way, the other way (as the point memory does).
       for (const FailedPush& f : failed)
-        if (config.push_memory && (f.point - a.push_point).norm() <= config.memory_radius &&
+        if (config.push_memory && f.label < 0 && (f.point - a.push_point).norm() <= config.memory_radius &&
             f.direction.dot(*along) >= direction_cos) {
           *along = -*along;
           break;

@@ -30,6 +30,7 @@ struct Action {
   Eigen::Vector3f push_direction = Eigen::Vector3f::UnitX();  // unit
   Eigen::Vector3f push_normal = Eigen::Vector3f::Zero();     // the observed surface normal at the push point
   double hold_score = 0, push_score = 0;  // sigmoid of the hold logit, flow magnitude (learned only)
+  int push_label = -1;  // argmax H_t at the push point (learned only; -1 = not known)
 };
 
 // Where the push direction comes from once the push point is chosen:
@@ -88,12 +89,6 @@ struct LearnedPolicyConfig {
   double min_lever = 0.05;    // normalised units
 };
 
-// A push after which perception saw no motion.
-struct FailedPush {
-  Eigen::Vector3f point = Eigen::Vector3f::Zero();
-  Eigen::Vector3f direction = Eigen::Vector3f::UnitX();  // unit
-  Eigen::Vector3f normal = Eigen::Vector3f::Zero();      // at the point; zero = unknown (no face memory)
-};
 
 // Each point's score replaced by the mean score of the points within `radius` of it (itself included; PCL's
 // kd-tree). radius <= 0 returns the scores unchanged.

@@ -8,7 +8,10 @@
 #include <optional>
 #include <string>
 
+#include <vector>
+
 #include "infer/articulated_model.h"
+#include "infer/failed_push.h"
 
 namespace sfa::infer {
 
@@ -22,6 +25,7 @@ KnownPartPush parse_known_part_push(const std::string& name);  // "net" | "joint
 struct KnownPart {
   int label = 2;  // history label (2..6)
   PartJoint joint;  // fused from the part's step estimates so far; `motion` = its signed motion since first seen
+  int last_moved_step = 0;  // the step perception last saw it move at (1-based)
 };
 
 // The unit push direction that moves `joint`'s part at `point`: revolute axis × (point − pivot) (nullopt when the
@@ -35,6 +39,19 @@ struct KnownPart {
 //  * else the side the net chose (`net_direction`'s), now along the motion.
 std::optional<Eigen::Vector3f> joint_push_direction(const PartJoint& joint, const Eigen::Vector3f& point,
                                                     const Eigen::Vector3f& net_direction, double small_turn,
+                                                    double small_slide, double min_lever);
+
+// Which ways along the part's joint have failed on it since it last moved: bit 1 = the positive way (axis ×
+// (point − pivot), or the axis), bit 2 = the negative one. A failed push counts when it was made on the part
+// (its label), after the part's last move, within 60° of the joint's motion at its own point.
+int failed_ways(const KnownPart& part, const std::vector<FailedPush>& failed, double min_lever);
+
+// The known-part push at `point`: joint_push_direction, turned the other way when that way has failed on the
+// part since it last moved (failed_ways) and the other has not; nullopt (the net's push) when both have, or
+// when joint_push_direction gives none.
+std::optional<Eigen::Vector3f> known_part_direction(const KnownPart& part, const Eigen::Vector3f& point,
+                                                    const Eigen::Vector3f& net_direction,
+                                                    const std::vector<FailedPush>& failed, double small_turn,
                                                     double small_slide, double min_lever);
 
 }  // namespace sfa::infer

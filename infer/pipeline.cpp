@@ -76,12 +76,14 @@ PerceptionStep Pipeline::observe(const Frame& frame) {
   }
   if (step.has_joint && step.part_label >= 2) {
     estimates_[step.part_label].push_back(step.joint);
+    last_moved_[step.part_label] = steps_;
     if (config_.consensus_joint)
       evidence_[step.part_label].push_back(
           move_evidence(geometric_, prev, frame, history_labels(), step.part_label, grid()));
   }
   if (have_last_action_ && !step.moved)
-    failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal});
+    failed_.push_back({last_action_.push_point, last_action_.push_direction, last_action_.push_normal,
+                       last_action_.push_label, steps_});
   have_last_action_ = false;
   return step;
 }
@@ -107,7 +109,7 @@ Action Pipeline::next_action(int hold_index) {
   if (!started()) throw std::logic_error("Pipeline::next_action: observe() the object first");
   std::vector<KnownPart> known;
   if (config_.policy.known_part_push == KnownPartPush::Joint)
-    for (const auto& [label, steps] : estimates_) known.push_back({label, fused_joint(label)});
+    for (const auto& [label, steps] : estimates_) known.push_back({label, fused_joint(label), last_moved_.at(label)});
   last_action_ = learned_action(*nets_.hold, *nets_.push, frame_, history_, config_.policy, rng_, failed_, hold_index,
                                 known);
   have_last_action_ = true;

@@ -96,6 +96,7 @@ class Pipeline {
   Frame frame_;
   Tensor history_;
   std::map<int, std::vector<StepJoint>> estimates_;
+  std::map<int, int> last_moved_;  // per part label, the step its last estimate came from
   HeuristicPerception geometric_;                       // scores joints on a move's change (consensus_joint)
   std::map<int, std::vector<MoveEvidence>> evidence_;   // per part label, parallel to estimates_
   bool have_last_action_ = false;  // next_action() since the last observe()

@@ -94,6 +94,35 @@ TEST(JointPushDirection, ASlideGoesAlongItsAxis) {
   expect_vec(*d, Eigen::Vector3f(-1, 0, 0));
 }
 
+TEST(KnownPartPush, FailedWaysCountOnThePartSinceItLastMoved) {
+  KnownPart part{2, hinge(1.0, -1.0, 0), 2};  // last moved at step 2
+  const Eigen::Vector3f p(2, 0, 1);            // the positive way there is +y
+  auto fail = [&](const Eigen::Vector3f& d, int label, int step) {
+    FailedPush f;
+    f.point = p;
+    f.direction = d;
+    f.label = label;
+    f.step = step;
+    return f;
+  };
+  EXPECT_EQ(failed_ways(part, {fail({0, 1, 0}, 2, 3)}, 0.05), 1);
+  EXPECT_EQ(failed_ways(part, {fail({0.3f, -1, 0.2f}, 2, 3)}, 0.05), 2);      // within 60 deg of -y
+  EXPECT_EQ(failed_ways(part, {fail({0, 1, 0}, 3, 3)}, 0.05), 0);             // on another part
+  EXPECT_EQ(failed_ways(part, {fail({0, 1, 0}, 2, 2)}, 0.05), 0);             // before its last move
+  EXPECT_EQ(failed_ways(part, {fail({1, 0.5f, 0}, 2, 3)}, 0.05), 0);          // 63 deg off the motion
+  EXPECT_EQ(failed_ways(part, {fail({0, 1, 0}, 2, 3), fail({0, -1, 0}, 2, 4)}, 0.05), 3);
+  // The large turn takes the net's side (+y here); +y failed on the part since: -y; both failed: the net's push.
+  const Eigen::Vector3f net(0.2f, 0.9f, 0.1f);
+  std::optional<Eigen::Vector3f> d = known_part_direction(part, p, net, {}, 0.3, 0.1, 0.05);
+  ASSERT_TRUE(d.has_value());
+  expect_vec(*d, Eigen::Vector3f(0, 1, 0));
+  d = known_part_direction(part, p, net, {fail({0, 1, 0}, 2, 3)}, 0.3, 0.1, 0.05);
+  ASSERT_TRUE(d.has_value());
+  expect_vec(*d, Eigen::Vector3f(0, -1, 0));
+  EXPECT_FALSE(known_part_direction(part, p, net, {fail({0, 1, 0}, 2, 3), fail({0, -1, 0}, 2, 4)}, 0.3, 0.1, 0.05)
+                   .has_value());
+}
+
 TEST(JointPushDirection, Names) {
   EXPECT_EQ(parse_known_part_push("net"), KnownPartPush::Net);
   EXPECT_EQ(parse_known_part_push("joint"), KnownPartPush::Joint);

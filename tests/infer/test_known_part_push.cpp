@@ -131,20 +131,10 @@ TEST(JointPushDirection, Names) {
 }
 
 TEST(KnownPartPush, InThePolicyOnlyTheDirectionChanges) {
-  const auto dir = std::filesystem::temp_directory_path() / ("sfa_test_known_part_push_" + std::to_string(::getpid()));
-  infer::testing::write_tiny_weights(dir);
-  const auto hold = models::load_model_as<models::HoldNet>((dir / "hold.h5").string());
-  const auto push = models::load_model_as<models::PushNet>((dir / "push.h5").string());
-  std::filesystem::remove_all(dir);
-  nn::Rng rng(11);
-  const int n = 300;
-  std::vector<float> p;
-  for (int i = 0; i < n; ++i) {
-    const float x = rng.uniform(-1, 1), y = rng.uniform(-1, 1), z = rng.uniform(-1, 1);
-    p.insert(p.end(), {x, y, z, 0, 0, 1, 0.5f, 0.5f, 0.5f});
-  }
-  Frame frame;
-  frame.points = Tensor::from_vector(p, {n, 9});
+  const infer::testing::TinyPolicy t = infer::testing::tiny_policy("known_part_push");
+  const auto& hold = t.hold;
+  const auto& push = t.push;
+  const Frame& frame = t.frame;
   // Every voxel is part 2 (channel 2), so every point is on the known part.
   std::vector<float> h(7 * 48 * 48 * 48, 0.0f);
   std::fill(h.begin() + 2 * 48 * 48 * 48, h.begin() + 3 * 48 * 48 * 48, 1.0f);

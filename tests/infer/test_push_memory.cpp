@@ -28,20 +28,11 @@ struct Fixture {
 };
 
 Fixture make_fixture() {
-  const auto dir = std::filesystem::temp_directory_path() / ("sfa_test_push_memory_" + std::to_string(::getpid()));
-  infer::testing::write_tiny_weights(dir);
+  infer::testing::TinyPolicy t = infer::testing::tiny_policy("push_memory");
   Fixture f;
-  f.hold = models::load_model_as<models::HoldNet>((dir / "hold.h5").string());
-  f.push = models::load_model_as<models::PushNet>((dir / "push.h5").string());
-  std::filesystem::remove_all(dir);
-  nn::Rng rng(11);
-  const int n = 300;
-  std::vector<float> p;
-  for (int i = 0; i < n; ++i) {
-    const float x = rng.uniform(-1, 1), y = rng.uniform(-1, 1), z = rng.uniform(-1, 1);
-    p.insert(p.end(), {x, y, z, 0, 0, 1, 0.5f, 0.5f, 0.5f});
-  }
-  f.frame.points = Tensor::from_vector(p, {n, 9});
+  f.hold = t.hold;
+  f.push = t.push;
+  f.frame = t.frame;
   f.history = Tensor::zeros({7, 48, 48, 48});
   return f;
 }

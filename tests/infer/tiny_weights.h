@@ -1,10 +1,17 @@
-// Tiny nets for the infer tests that run the whole loop (test_loop, test_eval_job).
+// Tiny nets for the infer tests that run the whole loop (test_loop, test_eval_job) or the learned policy
+// (test_push_memory, test_known_part_push).
 #pragma once
+#include <unistd.h>
+
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "models/model_config.h"
+#include "infer/perception.h"
 #include "models/model_io.h"
+#include "nn/init.h"
 
 namespace sfa::infer::testing {
 
@@ -31,6 +38,32 @@ joint:
     models::save_model((dir / (std::string(models::net_kind_name(c->kind)) + ".h5")).string(), *net);
   }
   return dir;
+}
+
+// The tiny hold and push nets (loaded from a temporary folder, `tag` naming it) and a frame of 300 points drawn
+// uniformly in [-1, 1]^3, normals +z, grey: what the policy tests act on.
+struct TinyPolicy {
+  std::shared_ptr<models::HoldNet> hold;
+  std::shared_ptr<models::PushNet> push;
+  Frame frame;
+};
+
+inline TinyPolicy tiny_policy(const std::string& tag) {
+  const auto dir = std::filesystem::temp_directory_path() / ("sfa_test_" + tag + "_" + std::to_string(::getpid()));
+  write_tiny_weights(dir);
+  TinyPolicy t;
+  t.hold = models::load_model_as<models::HoldNet>((dir / "hold.h5").string());
+  t.push = models::load_model_as<models::PushNet>((dir / "push.h5").string());
+  std::filesystem::remove_all(dir);
+  nn::Rng rng(11);
+  const int n = 300;
+  std::vector<float> p;
+  for (int i = 0; i < n; ++i) {
+    const float x = rng.uniform(-1, 1), y = rng.uniform(-1, 1), z = rng.uniform(-1, 1);
+    p.insert(p.end(), {x, y, z, 0, 0, 1, 0.5f, 0.5f, 0.5f});
+  }
+  t.frame.points = Tensor::from_vector(p, {n, 9});
+  return t;
 }
 
 }  // namespace sfa::infer::testing

@@ -37,7 +37,7 @@ struct EvalJob {
   std::vector<std::string> methods;      // empty = all
   JointReadout joint_readout = LearnedPerceptionConfig{}.joint_readout;  // of the learned perception's methods
   MovedPart moved_part = LearnedPerceptionConfig{}.moved_part;
-  std::string history_update = history_update_name(LearnedPerceptionConfig{});  // net | geometric
+  std::string history_update = history_update_name(LearnedPerceptionConfig{});  // net | carry | geometric
   bool merge_same_hinge = PipelineConfig{}.merge_same_hinge;  // --same-hinge merge | split
   bool consensus_joint = PipelineConfig{}.consensus_joint;    // --joint-fusion consensus | median
   int threads = 0;                       // 0: OpenMP default

@@ -72,14 +72,17 @@ LearnedPerception::LearnedPerception(std::shared_ptr<models::AggregationNet> agg
 }
 
 void set_history_update(LearnedPerceptionConfig& config, const std::string& name) {
-  if (name != "net" && name != "geometric")
-    throw std::invalid_argument("unknown history update '" + name + "' (net or geometric)");
-  config.keep_history_without_motion = config.carry_part = name == "geometric";
+  if (name != "net" && name != "carry" && name != "geometric")
+    throw std::invalid_argument("unknown history update '" + name + "' (net, carry or geometric)");
+  config.keep_history_without_motion = config.carry_part = name != "net";
+  config.keep_unmoved_parts = name == "geometric";
 }
 
 const char* history_update_name(const LearnedPerceptionConfig& config) {
-  if (config.keep_history_without_motion && config.carry_part) return "geometric";
-  if (!config.keep_history_without_motion && !config.carry_part) return "net";
+  const bool kept = config.keep_history_without_motion && config.carry_part;
+  if (kept && config.keep_unmoved_parts) return "geometric";
+  if (kept) return "carry";
+  if (!config.keep_history_without_motion && !config.carry_part && !config.keep_unmoved_parts) return "net";
   return "mixed";
 }
 
@@ -211,8 +214,23 @@ int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur
   return moved;
 }
 
+void keep_unmoved_parts(const Tensor& history_prev, const Frame& cur, int moved, Tensor& history) {
+  const Tensor prev_labels = argmax(history_prev, 0);
+  const int64_t* before = prev_labels.data<int64_t>();
+  const float* occ_cur = cur.voxels.data<float>();  // channel 0: occupancy
+  const float* kept = history_prev.data<float>();
+  float* h = history.data<float>();
+  const int64_t vol = prev_labels.numel();
+  for (int64_t x = 0; x < vol; ++x)
+    if (before[x] >= 2 && before[x] != moved && occ_cur[x] > 0)
+      for (int c = 0; c < models::kHistoryChannels; ++c) h[c * vol + x] = kept[c * vol + x];
+}
+
 PerceptionStep LearnedPerception::update(const Tensor& history_prev, const Frame& prev, const Frame& cur) {
   PerceptionStep step = update_part(history_prev, prev, cur);
+  // Before carry_part, which then stamps the moved part only onto voxels no kept part holds.
+  if (config_.keep_unmoved_parts && !config_.zero_history && step.moved && step.part_label >= 2)
+    keep_unmoved_parts(history_prev, cur, step.part_label, step.history);
   if (config_.carry_part && !config_.zero_history && step.has_joint && step.part_label >= 2)
     carry_part_voxels(history_prev, prev, cur, step.part_label, motion_of_step_joint(step.joint),
                       aggregation_->config().grid, step.history);

@@ -76,6 +76,11 @@ int carried_part(const Tensor& history_prev, const Frame& prev, const Frame& cur
 void carry_part_voxels(const Tensor& history_prev, const Frame& prev, const Frame& cur, int label,
                        const RigidMotion& motion, const models::VoxelGrid& grid, Tensor& history);
 
+// keep_unmoved_parts: on the voxels occupied at t that argmax H_{t-1} gives a known part (label >= 2) other than
+// `moved`, H_t = H_{t-1}. The part did not move, so there is nothing to relabel; the net redraws such labels
+// (a door closed in front of a rack pushed back reads as base).
+void keep_unmoved_parts(const Tensor& history_prev, const Frame& cur, int moved, Tensor& history);
+
 struct LearnedPerceptionConfig {
   double min_changed_fraction = 0.02;
   int min_part_voxels = 4;
@@ -90,6 +95,9 @@ struct LearnedPerceptionConfig {
   // land on a voxel occupied at t which H_t calls base or free take the part's label (docs/infer.md "carry the
   // part"): a door closing again looks like the base's front to the aggregation net.
   bool carry_part = true;
+  // When a part moved, the other known parts keep their H_{t-1} labels where they are still seen
+  // (keep_unmoved_parts; docs/infer.md "keep the parts that stayed").
+  bool keep_unmoved_parts = true;
 };
 
 // Occupancy change between two V volumes [7, v, v, v] (channel 0 > 0 = occupied).
@@ -102,10 +110,11 @@ struct OccupancyChange {
 };
 OccupancyChange occupancy_change(const Tensor& voxels_prev, const Tensor& voxels);
 
-// How H_t is made from the aggregation net's output: "net" (the paper: H_t is the net's, every step) or
-// "geometric" (the default: keep_history_without_motion and carry_part on). Throws on another name.
+// How H_t is made from the aggregation net's output: "net" (the paper: H_t is the net's, every step), "carry"
+// (keep_history_without_motion and carry_part on, the default before 2026-12-25) or "geometric" (the default: those
+// two and keep_unmoved_parts). Throws on another name.
 void set_history_update(LearnedPerceptionConfig& config, const std::string& name);
-const char* history_update_name(const LearnedPerceptionConfig& config);  // "net" | "geometric" | "mixed"
+const char* history_update_name(const LearnedPerceptionConfig& config);  // "net" | "carry" | "geometric" | "mixed"
 
 // H_{t-1} with the net's H_t on the voxels H_{t-1} gives free (label 0): keep_history_without_motion.
 Tensor kept_history(const Tensor& history_prev, const Tensor& history);

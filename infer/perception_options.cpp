@@ -38,8 +38,9 @@ void add_perception_options(CLI::App& cmd, PerceptionOptions& o) {
                  "net's part stayed) | carried (first the known part that left, then vacated; docs/infer.md)")
       ->capture_default_str();
   cmd.add_option("--history-update", o.history_update,
-                 "how H_t is made: net (the aggregation net's output every step, the paper) | geometric (H_{t-1} "
-                 "kept when nothing moved, the moved part's voxels carried along its joint; docs/infer.md)")
+                 "how H_t is made: net (the aggregation net's output every step, the paper) | carry (H_{t-1} kept "
+                 "when nothing moved, the moved part's voxels carried along its joint) | geometric (carry, and the "
+                 "known parts that did not move keep their labels; docs/infer.md)")
       ->capture_default_str();
   cmd.add_option("--same-hinge", o.same_hinge,
                  "a new part turning about a known part's hinge and touching it: merge (it is that part moved "

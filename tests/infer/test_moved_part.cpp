@@ -120,9 +120,15 @@ TEST(MovedPart, RuleNames) {
   EXPECT_THROW(parse_moved_part("votes"), std::invalid_argument);
   LearnedPerceptionConfig c;
   EXPECT_STREQ(history_update_name(c), "geometric");  // the default
+  EXPECT_TRUE(c.keep_unmoved_parts);
+  set_history_update(c, "carry");
+  EXPECT_TRUE(c.keep_history_without_motion && c.carry_part);
+  EXPECT_FALSE(c.keep_unmoved_parts);
+  EXPECT_STREQ(history_update_name(c), "carry");
   set_history_update(c, "net");
   EXPECT_FALSE(c.keep_history_without_motion);
   EXPECT_FALSE(c.carry_part);
+  EXPECT_FALSE(c.keep_unmoved_parts);
   EXPECT_STREQ(history_update_name(c), "net");
   c.carry_part = true;
   EXPECT_STREQ(history_update_name(c), "mixed");
@@ -211,4 +217,37 @@ TEST(CarryPart, MovedVoxelsOnBaseOrFreeTakeThePartsLabel) {
   const std::vector<float> is = history.to_vector<float>();
   for (size_t x = 0; x < is.size(); ++x) changed += is[x] != was[x];
   EXPECT_EQ(changed, 4);  // two voxels, two channels each
+}
+
+// keep_unmoved_parts: part 2 moved (i = 1, k = 2 -> 3); part 3 (i = 4, k = 2) stayed, and the net calls it base
+// (a closed door in front of a rack that moved reads as base to the shipped net). Part 3's voxels still seen at t
+// take back H_{t-1}; the one no longer seen, the moved part's and the base's keep the net's values.
+TEST(KeepUnmovedParts, TheKnownPartsThatStayedKeepTheirLabels) {
+  Scene s = two_known_parts(2);
+  float* h = s.history.data<float>();
+  for (int j = 0; j < 5; ++j) h[3 * kVol + at(4, j, 2)] = 0.0f, h[1 * kVol + at(4, j, 2)] = 1.0f;
+  h[2 * kVol + at(1, 0, 3)] = 0.0f, h[1 * kVol + at(1, 0, 3)] = 1.0f;  // the net also calls a mover voxel base
+  std::vector<int64_t> seen;
+  const float* occ = s.cur.voxels.data<float>();
+  for (int64_t x = 0; x < kVol; ++x)
+    if (occ[x] > 0 && x != at(4, 4, 2)) seen.push_back(x);  // part 3's last voxel hidden at t
+  const Frame cur = frame_of(seen);
+  const std::vector<float> net = s.history.to_vector<float>(), prev = s.history_prev.to_vector<float>();
+  keep_unmoved_parts(s.history_prev, cur, 2, s.history);
+  const std::vector<float> out = s.history.to_vector<float>();
+  for (int64_t x = 0; x < kVol; ++x) {
+    const bool kept = x == at(4, 0, 2) || x == at(4, 1, 2) || x == at(4, 2, 2) || x == at(4, 3, 2);
+    for (int64_t c = 0; c < kChannels; ++c)
+      ASSERT_EQ(out[c * kVol + x], kept ? prev[c * kVol + x] : net[c * kVol + x]) << x << " " << c;
+  }
+  const Tensor labels = argmax(s.history, 0);
+  EXPECT_EQ(labels.data<int64_t>()[at(4, 0, 2)], 3);
+  EXPECT_EQ(labels.data<int64_t>()[at(4, 4, 2)], 1);  // not seen at t: the net's
+  EXPECT_EQ(labels.data<int64_t>()[at(1, 0, 3)], 1);  // the moved part: the net's (carry_part's business)
+  // Part 3 named as the one that moved: nothing is kept.
+  Scene t = two_known_parts(2);
+  const std::vector<float> untouched = t.history.to_vector<float>();
+  keep_unmoved_parts(t.history_prev, t.cur, 3, t.history);
+  for (int j = 0; j < 5; ++j) EXPECT_EQ(argmax(t.history, 0).data<int64_t>()[at(4, j, 2)], 3);
+  EXPECT_EQ(t.history.to_vector<float>(), untouched);
 }

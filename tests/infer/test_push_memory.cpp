@@ -123,9 +123,10 @@ namespace {
 // A frame of two faces of a box: the top z = 0.5 (normal +z) and the front x = 0.5 (normal +x), 150 points each.
 Frame two_faces() {
   nn::Rng rng(5);
+  auto u = [&rng] { return static_cast<float>(rng.uniform(-0.5, 0.5)); };
   std::vector<float> p;
-  for (int i = 0; i < 150; ++i) p.insert(p.end(), {rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.5f, 0, 0, 1, 0.5f, 0.5f, 0.5f});
-  for (int i = 0; i < 150; ++i) p.insert(p.end(), {0.5f, rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 1, 0, 0, 0.5f, 0.5f, 0.5f});
+  for (int i = 0; i < 150; ++i) p.insert(p.end(), {u(), u(), 0.5f, 0, 0, 1, 0.5f, 0.5f, 0.5f});
+  for (int i = 0; i < 150; ++i) p.insert(p.end(), {0.5f, u(), u(), 1, 0, 0, 0.5f, 0.5f, 0.5f});
   Frame f;
   f.points = Tensor::from_vector(p, {300, 9});
   return f;

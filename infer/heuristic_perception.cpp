@@ -22,6 +22,7 @@ constexpr size_t kCoarsePoints = 400;  // points per side in the multi-start ICP
 constexpr double kRegionVoxels = 3.0;  // the refinement region: this far around the changed points
 constexpr int kRefinedCandidates = 6;  // best coarse candidates refined on the region
 constexpr double kScoreSlack = 0.03;   // candidates this close to the best region score count as equally good
+constexpr int kMinSmallSidePoints = 4;  // translation_of_change: the fewest points on the smaller side of the change
 
 using XyzCloud = pcl::PointCloud<pcl::PointXYZ>;
 using NormalCloud = pcl::PointCloud<pcl::PointNormal>;
@@ -493,8 +494,10 @@ ChangeRegion HeuristicPerception::change_region(const Frame& prev, const Frame& 
 std::optional<Translation> HeuristicPerception::translation_of_change(const ChangeRegion& change) const {
   const double voxel = Grid(grid_).size;
   const auto& [vacated, arrived, region_prev, region_cur] = change;
-  if (static_cast<int>(vacated.size()) < config_.min_moved_points ||
-      static_cast<int>(arrived.size()) < config_.min_moved_points)
+  // Enough change on one side; the other may be small (a drawer pulled out vacates little of what it covered: its
+  // sides still fill the voxels of its old front), each way below refines on the region around the change.
+  if (static_cast<int>(std::max(vacated.size(), arrived.size())) < config_.min_moved_points ||
+      static_cast<int>(std::min(vacated.size(), arrived.size())) < kMinSmallSidePoints)
     return std::nullopt;
   // Both ways: the vacated surface onto the arrived one (a drawer pulled out: its old front lands on the new one,
   // beside the sides it uncovers) and the arrived surface back onto the vacated one (a drawer pushed in: most of
@@ -527,6 +530,12 @@ std::optional<Translation> HeuristicPerception::translation_of_change(const Chan
   }
   if (best_score == 0 || best.norm() < config_.min_motion) return std::nullopt;
   return Translation{best, best_score};
+}
+
+bool HeuristicPerception::one_sided(const ChangeRegion& change) const {
+  const size_t few = std::min(change.vacated.size(), change.arrived.size());
+  const size_t many = std::max(change.vacated.size(), change.arrived.size());
+  return static_cast<int>(few) < config_.min_moved_points && static_cast<int>(many) >= config_.min_moved_points;
 }
 
 double HeuristicPerception::surface_explained_fraction(const ChangeRegion& change, const RigidMotion& motion) const {

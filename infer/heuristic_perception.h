@@ -85,8 +85,13 @@ class HeuristicPerception final : public Perception {
   // translation-only ICP both ways (vacated onto arrived, and arrived back onto vacated, negated: a drawer pushed
   // in leaves much and shows little) from the centroid shift and from steps of ±0.15, ±0.3, ±0.5 along each grid
   // axis, refined on the region and scored by surface_explained_fraction (the identity scores 0). nullopt when
-  // fewer than `min_moved_points` changed on either side or no candidate moves any point onto P_t.
+  // fewer than `min_moved_points` changed on both sides, fewer than 4 on one (a drawer pulled out vacates only a
+  // few voxels: its sides fill those of its old front), or no candidate moves any point onto P_t.
   std::optional<Translation> translation_of_change(const ChangeRegion& change) const;
+
+  // Too few points on one side of the change for update()'s registration (fewer than `min_moved_points` vacated
+  // or arrived), with enough on the other: what a drawer pulled out from under a table top, or pushed back, shows.
+  bool one_sided(const ChangeRegion& change) const;
 
   // The larger of: the share of change.vacated that `motion` displaces by more than a voxel onto change.region_cur,
   // and the share of change.arrived that its inverse displaces so onto change.region_prev. Only the changed surface

@@ -348,6 +348,14 @@ PerceptionStep LearnedPerception::update_part(const Tensor& history_prev, const 
     }
   } else {
     chosen = amount_of(j);
+    // Fit, with no registration because one side of the change is too small for it (a drawer pulled out from
+    // under a table top vacates few voxels: its sides fill those of its old front): a translation of the change
+    // that explains more of it than JointNet's reading is the step's slide. Not where both sides are large and the
+    // registration still found nothing: a Lighter that rocked under a failed push read as a slide of its cap.
+    if (config_.joint_readout == JointReadout::Fit && geometric_.one_sided(step_change()))
+      if (const std::optional<Translation> t = geometric_.translation_of_change(step_change());
+          t && t->score > geometric_.surface_explained_fraction(step_change(), motion_of_step_joint(chosen)))
+        chosen = slide_along(t->translation);
   }
   // Fit: a large turn that a translation explains about as well is a slide, whatever JointNet's type.
   if (config_.joint_readout == JointReadout::Fit && chosen.type == kRevolute &&

@@ -31,6 +31,10 @@ namespace sfa::infer {
 //    re-moves (a lid opened again: 40 deg off, where JointNet and the first opening agree). And a large turn that
 //    a translation explains at least kTranslationScoreShare as well is a slide (slide_instead_of_turn,
 //    infer/joint_fit.h: a drawer registered as a 90 deg flip of itself, read as a hinge by JointNet too).
+//    Where the registration cannot run because one side of the change is too small (HeuristicPerception::
+//    one_sided: a drawer pulled out from under a table top leaves its sides in the voxels of its old front), a
+//    translation of the change that explains more of it than JointNet's reading is a slide along it (JointNet
+//    read such drawers as hinges 40-90 deg off).
 enum class JointReadout { Net, Geometric, Hybrid, Fit };
 const char* joint_readout_name(JointReadout r);
 JointReadout parse_joint_readout(const std::string& name);  // "net" | "geometric" | "hybrid" | "fit"; throws otherwise

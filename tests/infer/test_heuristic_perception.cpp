@@ -297,6 +297,29 @@ TEST(HeuristicPerception, TranslationOfChangeFindsTheDrawersPull) {
   EXPECT_FALSE(heuristic.translation_of_change(heuristic.change_region(s.before, s.before)).has_value());
 }
 
+// A drawer pulled out from under a table top vacates little: its sides fill the voxels of its old front (6–13
+// vacated points against 78–98 arrived on a procedural Table). One large side is enough for translation_of_change;
+// the other needs only 4 points (kMinSmallSidePoints), as the refinement runs on the region around the change.
+TEST(HeuristicPerception, TranslationOfChangeWithLittleVacated) {
+  const Vector3d pull_by(0.4, 0.05, 0.0);
+  const Scene s = pulled_drawer(pull_by);
+  const HeuristicPerception heuristic(s.grid);
+  ChangeRegion change = heuristic.change_region(s.before, s.after);
+  ASSERT_GT(change.vacated.size(), 20u);
+  ASSERT_GT(change.arrived.size(), 20u);
+  EXPECT_FALSE(heuristic.one_sided(change));  // update() registers this one
+  change.vacated.resize(8);
+  EXPECT_TRUE(heuristic.one_sided(change));
+  const std::optional<Translation> found = heuristic.translation_of_change(change);
+  ASSERT_TRUE(found.has_value());
+  EXPECT_LT(axis_angle_error_deg(found->translation, pull_by), 5.0) << found->translation.transpose();
+  EXPECT_NEAR(found->translation.norm(), pull_by.norm(), 0.05);
+  change.vacated.resize(3);  // fewer than kMinSmallSidePoints: nothing to say
+  EXPECT_FALSE(heuristic.translation_of_change(change).has_value());
+  change.arrived.resize(10);  // both sides small: too little change to be one-sided
+  EXPECT_FALSE(heuristic.one_sided(change));
+}
+
 // surface_explained_fraction on hand-made points (48^3 grid: a voxel is 0.0625, the points 0.1 apart): the
 // larger of the vacated share a motion puts onto the region at t and the arrived share its inverse puts back.
 TEST(HeuristicPerception, SurfaceExplainedFractionCountsTheChangedSurface) {

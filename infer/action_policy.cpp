@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -78,6 +79,39 @@ std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double
   return out;
 }
 
+RodGeometry rod_geometry(const Frame& frame, double radius, double ratio) {
+  const int64_t n = frame.points.size(0);
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int64_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = point_of(frame, static_cast<int>(i));
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  RodGeometry g;
+  g.rod.assign(n, 0);
+  g.axis.assign(n, Eigen::Vector3f::Zero());
+  std::vector<int> near;
+  std::vector<float> distances;
+  for (int64_t i = 0; i < n; ++i) {
+    tree.radiusSearch((*cloud)[i], radius, near, distances);
+    if (near.size() < 5) continue;  // too few neighbours to tell a line
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int j : near) mean += point_of(frame, j).cast<double>();
+    mean /= static_cast<double>(near.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int j : near) {
+      const Eigen::Vector3d d = point_of(frame, j).cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> pca(cov);  // eigenvalues ascending
+    const Eigen::Vector3d ev = pca.eigenvalues();
+    g.axis[i] = pca.eigenvectors().col(2).cast<float>();
+    g.rod[i] = ev(2) >= ratio * std::max(ev(1), 1e-12);
+  }
+  return g;
+}
+
 const char* push_direction_name(PushDirection d) { return d == PushDirection::Flow ? "flow" : "normal"; }
 
 PushDirection parse_push_direction(const std::string& name) {
@@ -105,7 +139,7 @@ namespace {
 // The push given a hold (fills the push fields of `a`): the point of largest push score, with the push memory.
 void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& at_points,
                  const LearnedPolicyConfig& config, nn::Rng& rng, const std::vector<FailedPush>& failed,
-                 const std::vector<KnownPart>& known, Action& a) {
+                 const std::vector<KnownPart>& known, const RodGeometry* rods, Action& a) {
   const int64_t n = frame.points.size(0);
   const std::array<float, 3> h{a.hold_point.x(), a.hold_point.y(), a.hold_point.z()};
   const models::PushHead head = push.config().push_head;
@@ -162,6 +196,7 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
     d = normal.dot(d) < 0 ? Eigen::Vector3f(-normal) : normal;
   const int label = label_at(at_points, a.push_index);
   a.push_label = label;
+  bool along_joint = false;
   if (config.known_part_push == KnownPartPush::Joint && !known.empty() && d.norm() > 1e-12f) {
     for (const KnownPart& k : known) {
       if (k.label != label) continue;
@@ -176,7 +211,16 @@ void choose_push(const models::PushNet& push, const Frame& frame, const Tensor& 
           break;
         }
       d = *along;
+      along_joint = true;
       break;
+    }
+  }
+  if (config.rod_push && rods && !along_joint && rods->rod[a.push_index] && d.norm() > 1e-12f) {
+    // A rod turns about a hinge at one end: push it horizontally across itself, on the net's side.
+    const Eigen::Vector3f axis = rods->axis[a.push_index];
+    if (std::abs(axis.z()) < 0.7f) {
+      const Eigen::Vector3f across = Eigen::Vector3f::UnitZ().cross(axis).normalized();
+      d = across.dot(d) < 0 ? Eigen::Vector3f(-across) : across;
     }
   }
   a.push_direction = d.norm() > 1e-12f ? Eigen::Vector3f(d.normalized()) : random_direction(rng);
@@ -204,6 +248,12 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
   if (config.zero_history) at_points = Tensor::zeros(at_points.shape());
 
   Action a;
+  RodGeometry rods;
+  const RodGeometry* rods_ptr = nullptr;
+  if (config.rod_hold || config.rod_push) {
+    rods = rod_geometry(frame, config.rod_radius, config.rod_ratio);
+    rods_ptr = &rods;
+  }
   std::vector<int> top;  // the top_k hold candidates, best first
   std::vector<float> logits;
   if (fixed_hold >= 0) {
@@ -216,9 +266,14 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);
     const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
-    // Highest scores first; equal scores by index, so the draw is reproducible.
-    std::partial_sort(order.begin(), order.begin() + k, order.end(),
-                      [&](int a, int b) { return logits[a] > logits[b] || (logits[a] == logits[b] && a < b); });
+    // Highest scores first; equal scores by index, so the draw is reproducible. With the rod hold a rod-like
+    // point is held only when fewer than k others are left (a rod is a temple or a handle: a part that turns,
+    // rarely the base).
+    auto rod = [&](int i) { return config.rod_hold && rods_ptr && rods.rod[i]; };
+    std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
+      if (rod(a) != rod(b)) return !rod(a);
+      return logits[a] > logits[b] || (logits[a] == logits[b] && a < b);
+    });
     top.assign(order.begin(), order.begin() + k);
     a.hold_index = top[rng.randint(k)];
   }
@@ -228,7 +283,7 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     if (!logits.empty()) a.hold_score = 1.0 / (1.0 + std::exp(-static_cast<double>(logits[i])));
   };
   set_hold(a.hold_index);
-  choose_push(push, frame, at_points, config, rng, failed, known, a);
+  choose_push(push, frame, at_points, config, rng, failed, known, rods_ptr, a);
   if (config.hold_rule == HoldRule::Far && !top.empty()) {
     // Of the hold candidates, the one farthest from that push (ties to the better score), then the push again.
     int far = top[0];
@@ -237,7 +292,7 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
         far = i;
     if (far != a.hold_index) {
       set_hold(far);
-      choose_push(push, frame, at_points, config, rng, failed, known, a);
+      choose_push(push, frame, at_points, config, rng, failed, known, rods_ptr, a);
     }
   }
   return a;

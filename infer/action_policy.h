@@ -78,6 +78,17 @@ struct LearnedPolicyConfig {
   // Score smoothing (this project's deviation, docs/infer.md): the push point maximises the mean push score of
   // the points within this radius (normalised units) instead of the score of one point; 0 = the paper's argmax.
   double score_radius = 0.1;
+  // Rod rules (this project's deviation, docs/infer.md "rods"): a point is rod-like where the points within
+  // rod_radius spread along a line (their covariance's largest eigenvalue >= rod_ratio x the second; rod_geometry).
+  //  * rod_hold: a rod-like point is held only when fewer than top_k others are left — the hold net holds an
+  //    Eyeglasses temple, which turns, instead of the frame (a temple, a handle: rods are rarely the base);
+  //  * rod_push: a push on a rod-like point (not on a known part) goes horizontally across the rod, on the net's
+  //    side — the push net pushes a temple along itself, as it would slide a knife's blade.
+  // false = the paper's nets alone.
+  bool rod_hold = true;
+  bool rod_push = true;
+  double rod_radius = 0.15;
+  double rod_ratio = 5.0;
   PushDirection push_direction = PushDirection::Flow;
   HoldRule hold_rule = HoldRule::Draw;
   // Known-part push (this project's deviation, docs/infer.md; infer/known_part_push.h): a push whose point lies
@@ -89,6 +100,14 @@ struct LearnedPolicyConfig {
   double min_lever = 0.05;    // normalised units
 };
 
+
+// Per point of `frame`: is it rod-like (the points within `radius` spread along a line: the largest eigenvalue of
+// their covariance at least `ratio` times the second; fewer than 5 neighbours: no), and that line's direction.
+struct RodGeometry {
+  std::vector<char> rod;
+  std::vector<Eigen::Vector3f> axis;  // unit; zero where too few neighbours
+};
+RodGeometry rod_geometry(const Frame& frame, double radius, double ratio);
 
 // Each point's score replaced by the mean score of the points within `radius` of it (itself included; PCL's
 // kd-tree). radius <= 0 returns the scores unchanged.

@@ -43,12 +43,13 @@ void add_eval_command(CLI::App& app) {
   cmd->add_option("--out", job->out_dir, "output folder (a rerun resumes it)")->capture_default_str();
   cmd->add_option("--methods", *methods,
                   "comma-separated subset of sfa,gt-act,random-act,no-history,heuristic,no-memory,point-memory,no-discount,"
-                  "net-push,normal-push,flow-push,gt-hold,far-hold,draw-hold (variants of sfa's policy, not in the default set: "
+                  "net-push,normal-push,flow-push,gt-hold,far-hold,draw-hold,no-rods,no-rod-push (variants of sfa's policy, not in the default set: "
                   "no-memory = without the push memory, the paper's; point-memory = the point memory alone, no face or "
                   "direction memory, no direction discount, no score smoothing (docs/infer.md); no-discount = without the "
                   "direction discount; net-push = a push on a part with a joint estimate as the push net says, not along "
                   "the joint; normal-push / flow-push = push along the surface normal / "
-                  "the predicted flow; far-hold / draw-hold = hold the top-k candidate farthest from the push / a uniform draw of them; gt-hold = a "
+                  "the predicted flow; far-hold / draw-hold = hold the top-k candidate farthest from the push / a uniform draw of them; "
+                  "no-rods = without the rod hold and rod push, no-rod-push = without the rod push (docs/infer.md); gt-hold = a "
                   "diagnostic: hold a random base point, push with the learned net)")
       ->capture_default_str();
   infer::add_perception_options(*cmd, *perception);

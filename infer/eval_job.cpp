@@ -46,6 +46,7 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
   }
   if (method == "no-memory") o.pipeline.policy.push_memory = false;  // sfa with the paper's memoryless policy
   if (method == "point-memory") {  // sfa with the policy of 2026-12-15: point memory, the single best point
+    o.pipeline.policy.rod_hold = o.pipeline.policy.rod_push = false;
     o.pipeline.policy.face_memory = false;
     o.pipeline.policy.direction_memory_radius = 0;
     o.pipeline.policy.score_radius = 0;
@@ -59,6 +60,8 @@ EpisodeOptions options_for(const std::string& method, const EpisodeOptions& base
   if (method == "gt-hold") o.oracle_hold = true;  // a diagnostic: sfa's push with a GT base hold
   if (method == "far-hold") o.pipeline.policy.hold_rule = HoldRule::Far;
   if (method == "draw-hold") o.pipeline.policy.hold_rule = HoldRule::Draw;
+  if (method == "no-rods") o.pipeline.policy.rod_hold = o.pipeline.policy.rod_push = false;  // sfa before 2026-12-25 (ninth session)
+  if (method == "no-rod-push") o.pipeline.policy.rod_push = false;  // the rod hold alone
   return o;
 }
 
@@ -84,7 +87,7 @@ std::string job_text(const EvalJob& job) {
 const std::vector<std::string>& eval_method_names() {
   static const std::vector<std::string> names = {"sfa", "gt-act", "random-act", "no-history", "heuristic",
                                                  "no-memory", "point-memory", "no-discount", "net-push", "normal-push", "flow-push", "gt-hold",
-                                                 "far-hold", "draw-hold"};
+                                                 "far-hold", "draw-hold", "no-rods", "no-rod-push"};
   return names;
 }
 

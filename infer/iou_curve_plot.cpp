@@ -20,7 +20,8 @@ const Named kColours[] = {{"blue", {0.12f, 0.47f, 0.71f}},  {"orange", {1.0f, 0.
                           {"pink", {0.89f, 0.47f, 0.76f}},  {"grey", {0.5f, 0.5f, 0.5f}},
                           {"olive", {0.74f, 0.74f, 0.13f}}, {"cyan", {0.09f, 0.75f, 0.81f}},
                           {"navy", {0.1f, 0.1f, 0.5f}},     {"black", {0.0f, 0.0f, 0.0f}},
-                          {"teal", {0.0f, 0.5f, 0.5f}},     {"gold", {0.85f, 0.65f, 0.0f}}};  // one per eval method
+                          {"teal", {0.0f, 0.5f, 0.5f}},     {"gold", {0.85f, 0.65f, 0.0f}},
+                          {"lime", {0.5f, 0.9f, 0.1f}},     {"maroon", {0.5f, 0.0f, 0.0f}}};  // one per eval method
 constexpr int kNumColours = sizeof(kColours) / sizeof(kColours[0]);
 
 // A line of width ~3 px by stepping along its longer extent.

@@ -52,6 +52,16 @@ int label_at(const Tensor& at_points, int i) {
   return static_cast<int>(std::max_element(h, h + c) - h);
 }
 
+// The frame's points as a PCL cloud (for a kd-tree over them).
+pcl::PointCloud<pcl::PointXYZ>::Ptr xyz_cloud(const Frame& f) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (int64_t i = 0; i < f.points.size(0); ++i) {
+    const Eigen::Vector3f p = point_of(f, static_cast<int>(i));
+    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  }
+  return cloud;
+}
+
 }  // namespace
 
 std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double>& scores, double radius) {
@@ -60,11 +70,7 @@ std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double
     throw std::invalid_argument("smoothed_scores: " + std::to_string(scores.size()) + " scores for " +
                                 std::to_string(n) + " points");
   if (radius <= 0) return scores;
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (int64_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = point_of(frame, static_cast<int>(i));
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  }
+  const auto cloud = xyz_cloud(frame);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   std::vector<double> out(n);
@@ -81,11 +87,7 @@ std::vector<double> smoothed_scores(const Frame& frame, const std::vector<double
 
 RodGeometry rod_geometry(const Frame& frame, double radius, double ratio) {
   const int64_t n = frame.points.size(0);
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  for (int64_t i = 0; i < n; ++i) {
-    const Eigen::Vector3f p = point_of(frame, static_cast<int>(i));
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-  }
+  const auto cloud = xyz_cloud(frame);
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(cloud);
   RodGeometry g;

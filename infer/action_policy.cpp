@@ -271,7 +271,14 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     // Highest scores first; equal scores by index, so the draw is reproducible. With the rod hold a rod-like
     // point is held only when fewer than k others are left (a rod is a temple or a handle: a part that turns,
     // rarely the base).
-    auto rod = [&](int i) { return config.rod_hold && rods_ptr && rods.rod[i]; };
+    // Where a third or more of the points are rod-like, the base is made of rods too (a pair of scissors, a chair's
+    // frame): no rod hold then.
+    int64_t rod_points = 0;
+    if (rods_ptr)
+      for (char r : rods.rod) rod_points += r;
+    const bool rod_hold = config.rod_hold && rods_ptr &&
+                          static_cast<double>(rod_points) < config.rod_hold_max_share * static_cast<double>(n);
+    auto rod = [&](int i) { return rod_hold && rods.rod[i]; };
     std::partial_sort(order.begin(), order.begin() + k, order.end(), [&](int a, int b) {
       if (rod(a) != rod(b)) return !rod(a);
       return logits[a] > logits[b] || (logits[a] == logits[b] && a < b);

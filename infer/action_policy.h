@@ -81,11 +81,13 @@ struct LearnedPolicyConfig {
   // Rod rules (this project's deviation, docs/infer.md "rods"): a point is rod-like where the points within
   // rod_radius spread along a line (their covariance's largest eigenvalue >= rod_ratio x the second; rod_geometry).
   //  * rod_hold: a rod-like point is held only when fewer than top_k others are left — the hold net holds an
-  //    Eyeglasses temple, which turns, instead of the frame (a temple, a handle: rods are rarely the base);
+  //    Eyeglasses temple, which turns, instead of the frame (a temple, a handle: rods are rarely the base) —
+  //    unless rod_hold_max_share of the points or more are rod-like (scissors: the base is a rod too);
   //  * rod_push: a push on a rod-like point (not on a known part) goes horizontally across the rod, on the net's
   //    side — the push net pushes a temple along itself, as it would slide a knife's blade.
   // false = the paper's nets alone.
   bool rod_hold = true;
+  double rod_hold_max_share = 0.33;  // no rod hold where this share of the points or more is rod-like
   bool rod_push = true;
   double rod_radius = 0.15;
   double rod_ratio = 5.0;

@@ -1,5 +1,6 @@
 // The rod rules of the learned policy (infer/action_policy.h, LearnedPolicyConfig::rod_hold / rod_push): a rod-like
-// point is held only when too few others are left, and a push on it goes horizontally across it, on the net's side.
+// point is held only when too few others are left (and not at all where most points are rods), and a push on it
+// goes horizontally across it, on the net's side.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,18 +15,18 @@ using namespace sfa::infer;
 
 namespace {
 
-// 100 points of a rod along x (y = 0.6, z = 0, spaced 0.01 from x = -0.5) and 200 drawn on a square plate in the
-// plane z = 0 around the origin (|x|, |y| <= 0.4), normals +z.
+// 100 points of a rod along x (y = 0.6, z = 0, spaced 0.01 from x = -0.5) and 400 drawn on a square plate in the
+// plane z = 0 around the origin (|x|, |y| <= 0.4), normals +z: a fifth of the points rod-like.
 Frame rod_and_plate() {
   nn::Rng rng(7);
   std::vector<float> p;
   for (int i = 0; i < 100; ++i) p.insert(p.end(), {-0.5f + 0.01f * i, 0.6f, 0.0f, 0, 0, 1, 0.5f, 0.5f, 0.5f});
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 400; ++i) {
     const float x = rng.uniform(-0.4, 0.4), y = rng.uniform(-0.4, 0.4);
     p.insert(p.end(), {x, y, 0.0f, 0, 0, 1, 0.5f, 0.5f, 0.5f});
   }
   Frame f;
-  f.points = Tensor::from_vector(p, {300, 9});
+  f.points = Tensor::from_vector(p, {500, 9});
   return f;
 }
 
@@ -34,7 +35,7 @@ Frame rod_and_plate() {
 TEST(RodGeometry, ALineIsARodAPlateIsNot) {
   const Frame f = rod_and_plate();
   const RodGeometry g = rod_geometry(f, 0.15, 5.0);
-  ASSERT_EQ(g.rod.size(), 300u);
+  ASSERT_EQ(g.rod.size(), 500u);
   for (int i = 0; i < 100; ++i) {
     EXPECT_TRUE(g.rod[i]) << i;
     EXPECT_NEAR(std::abs(g.axis[i].x()), 1.0, 1e-4) << i;  // the line's direction, either sign
@@ -43,7 +44,7 @@ TEST(RodGeometry, ALineIsARodAPlateIsNot) {
   // points may spread enough to read as one.
   const float* p = f.points.data<float>();
   int inside = 0;
-  for (int i = 100; i < 300; ++i)
+  for (int i = 100; i < 500; ++i)
     if (std::abs(p[9 * i]) <= 0.25f && std::abs(p[9 * i + 1]) <= 0.25f) {
       ++inside;
       EXPECT_FALSE(g.rod[i]) << "plate point " << i;
@@ -61,7 +62,7 @@ TEST(RodRules, NoHoldOnTheRodAndAPushAcrossIt) {
   const Tensor history = Tensor::zeros({7, 48, 48, 48});
   LearnedPolicyConfig off, on;
   off.rod_hold = off.rod_push = false;
-  off.top_k = on.top_k = 50;  // fewer than the plate's 200 points
+  off.top_k = on.top_k = 50;  // fewer than the plate's 400 points
   // Holds over many draws: with the rules, never on the rod; without them, the tiny net holds it sometimes.
   int rod_holds_off = 0;
   for (int seed = 0; seed < 20; ++seed) {
@@ -75,6 +76,12 @@ TEST(RodRules, NoHoldOnTheRodAndAPushAcrossIt) {
   std::vector<float> rod_points(f.points.data<float>(), f.points.data<float>() + 9 * 100);
   Frame rod_only;
   rod_only.points = Tensor::from_vector(rod_points, {100, 9});
+  // A cloud of rods alone: every point is rod-like (over rod_hold_max_share), so the hold is the net's.
+  for (int seed = 0; seed < 5; ++seed) {
+    nn::Rng r1(seed), r2(seed);
+    EXPECT_EQ(learned_action(*t.hold, *t.push, rod_only, history, on, r1).hold_index,
+              learned_action(*t.hold, *t.push, rod_only, history, off, r2).hold_index);
+  }
   for (int seed = 0; seed < 5; ++seed) {
     nn::Rng r1(seed), r2(seed);
     const Action net = learned_action(*t.hold, *t.push, rod_only, history, off, r1, {}, 0);

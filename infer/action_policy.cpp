@@ -268,11 +268,9 @@ Action learned_action(const models::HoldNet& hold, const models::PushNet& push, 
     std::vector<int> order(n);
     std::iota(order.begin(), order.end(), 0);
     const int k = static_cast<int>(std::min<int64_t>(std::max(config.top_k, 1), n));
-    // Highest scores first; equal scores by index, so the draw is reproducible. With the rod hold a rod-like
-    // point is held only when fewer than k others are left (a rod is a temple or a handle: a part that turns,
-    // rarely the base).
-    // Where a third or more of the points are rod-like, the base is made of rods too (a pair of scissors, a chair's
-    // frame): no rod hold then.
+    // Highest scores first; equal scores by index, so the draw is reproducible. With the rod hold, rod-like
+    // points come after all others (a rod is a temple or a handle: a part that turns, rarely the base) — unless a
+    // third or more of the points are rod-like: then the base is made of rods too (scissors, a chair's frame).
     int64_t rod_points = 0;
     if (rods_ptr)
       for (char r : rods.rod) rod_points += r;

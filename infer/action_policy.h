@@ -78,7 +78,7 @@ struct LearnedPolicyConfig {
   // Score smoothing (this project's deviation, docs/infer.md): the push point maximises the mean push score of
   // the points within this radius (normalised units) instead of the score of one point; 0 = the paper's argmax.
   double score_radius = 0.1;
-  // Rod rules (this project's deviation, docs/infer.md "rods"): a point is rod-like where the points within
+  // Rod rules (this project's deviation, docs/infer.md "rod hold and rod push"): a point is rod-like where the points within
   // rod_radius spread along a line (their covariance's largest eigenvalue >= rod_ratio x the second; rod_geometry).
   //  * rod_hold: a rod-like point is held only when fewer than top_k others are left — the hold net holds an
   //    Eyeglasses temple, which turns, instead of the frame (a temple, a handle: rods are rarely the base) —

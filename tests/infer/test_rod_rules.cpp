@@ -71,17 +71,17 @@ TEST(RodRules, NoHoldOnTheRodAndAPushAcrossIt) {
     rod_holds_off += learned_action(*t.hold, *t.push, f, history, off, r2).hold_index < 100;
   }
   EXPECT_GT(rod_holds_off, 0) << "the fixture does not test the rule: the net never holds the rod";
-  // The push on a rod alone (every point rod-like), with a fixed hold at its end: the same point as the net's,
-  // the direction turned horizontally across the rod (+-y), on the side of the net's.
+  // A cloud of the rod alone: every point is rod-like (over rod_hold_max_share), so the hold is the net's.
   std::vector<float> rod_points(f.points.data<float>(), f.points.data<float>() + 9 * 100);
   Frame rod_only;
   rod_only.points = Tensor::from_vector(rod_points, {100, 9});
-  // A cloud of rods alone: every point is rod-like (over rod_hold_max_share), so the hold is the net's.
   for (int seed = 0; seed < 5; ++seed) {
     nn::Rng r1(seed), r2(seed);
     EXPECT_EQ(learned_action(*t.hold, *t.push, rod_only, history, on, r1).hold_index,
               learned_action(*t.hold, *t.push, rod_only, history, off, r2).hold_index);
   }
+  // The push on it, with a fixed hold at its end: the same point as the net's, the direction turned horizontally
+  // across the rod (+-y), on the side of the net's.
   for (int seed = 0; seed < 5; ++seed) {
     nn::Rng r1(seed), r2(seed);
     const Action net = learned_action(*t.hold, *t.push, rod_only, history, off, r1, {}, 0);
